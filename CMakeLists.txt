@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.10)
+project(tag_amcl)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp rosbag std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs diagnostic_msgs
+  diagnostic_updater tf2 tf2_ros tf2_geometry_msgs tf2_msgs message_filters message_generation)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+
+add_message_files(FILES LocalizationStatus.msg)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES tag_amcl_core tag_amcl_ros
+  CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs message_runtime
+  DEPENDS EIGEN3)
+
+# ---------------------------------------------------------------------------
+# Core: C++17 + Eigen + OpenCV + yaml-cpp, no ROS headers.
+file(GLOB CORE_SOURCES
+  src/common/*.cpp src/map/*.cpp src/filter/*.cpp)
+add_library(tag_amcl_core ${CORE_SOURCES})
+target_include_directories(tag_amcl_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
+  ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
+target_link_libraries(tag_amcl_core ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES})
+
+# ---------------------------------------------------------------------------
+# ROS shells.
+file(GLOB ROS_SOURCES src/ros/*.cpp)
+add_library(tag_amcl_ros ${ROS_SOURCES})
+target_include_directories(tag_amcl_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(tag_amcl_ros tag_amcl_core ${catkin_LIBRARIES})
+add_dependencies(tag_amcl_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+foreach(node tag_amcl_node tag_amcl_offline)
+  add_executable(${node} src/nodes/${node}_main.cpp)
+  target_link_libraries(${node} tag_amcl_ros)
+endforeach()
+
+# ---------------------------------------------------------------------------
+# Benchmarks (programs, not tests).
+if(EXISTS ${PROJECT_SOURCE_DIR}/benchmarks/filter_bench.cpp)
+  add_executable(filter_bench benchmarks/filter_bench.cpp)
+  target_link_libraries(filter_bench tag_amcl_core)
+endif()
+
+install(TARGETS tag_amcl_core tag_amcl_ros tag_amcl_node tag_amcl_offline
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------------------
+# Tests: every test/unit/**/*_test.cpp is one gtest binary (no ROS master);
+# every test/ros/*.test is a rostest.
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  file(GLOB_RECURSE UNIT_TESTS test/unit/*_test.cpp)
+  foreach(test_source ${UNIT_TESTS})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    catkin_add_gtest(${test_name} ${test_source})
+    target_include_directories(${test_name} PRIVATE test src)
+    target_link_libraries(${test_name} tag_amcl_ros)
+    target_compile_definitions(${test_name} PRIVATE
+      TAG_AMCL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
+
+  file(GLOB ROS_TEST_SOURCES test/ros/*_test.cpp)
+  foreach(test_source ${ROS_TEST_SOURCES})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    add_executable(${test_name} EXCLUDE_FROM_ALL ${test_source})
+    target_link_libraries(${test_name} tag_amcl_ros ${GTEST_LIBRARIES})
+    target_include_directories(${test_name} PRIVATE test)
+    add_dependencies(tests ${test_name})
+  endforeach()
+  file(GLOB ROS_TESTS test/ros/*.test)
+  foreach(rostest_file ${ROS_TESTS})
+    add_rostest(${rostest_file})
+  endforeach()
+endif()

@@ -1,0 +1,29 @@
+# Two commands do everything on a fresh Debian 12 machine:
+#   make demo   install dependencies, build (Release), run the demo
+#   make test   install dependencies, build, run every test; last line "N passed, N failed"
+SHELL := /bin/bash
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+
+.PHONY: all deps build test demo bench clean
+
+all: build
+
+deps:
+	bash scripts/install_deps.sh
+
+build: deps
+	bash scripts/build.sh
+
+test: deps
+	bash scripts/run_tests.sh
+
+demo: deps
+	bash scripts/build.sh
+	bash scripts/demo.sh
+
+bench: deps
+	bash scripts/build.sh
+	bash benchmarks/run_benchmarks.sh
+
+clean:
+	rm -rf build

@@ -1,0 +1,118 @@
+#pragma once
+// One robot localizer, ROS-free: what ROS amcl's laserReceived does, as a
+// class both tag_amcl_node and tag_amcl_offline drive with the same inputs,
+// so the node and the offline tool give the same results for the same seed.
+//
+// Per scan: if the odometry moved more than update_min_d / update_min_a since
+// the last filter update (or an update is forced), apply the motion model,
+// weigh by the scan, resample every resample_interval updates and recompute
+// the estimate. Between updates the estimate moves with odometry through the
+// map -> odom transform.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tag_amcl/common/pose2.h"
+#include "tag_amcl/common/random.h"
+#include "tag_amcl/filter/localization_state.h"
+#include "tag_amcl/filter/motion_model.h"
+#include "tag_amcl/filter/particle_filter.h"
+#include "tag_amcl/filter/sensor_model.h"
+#include "tag_amcl/map/likelihood_field.h"
+#include "tag_amcl/map/occupancy_map.h"
+
+namespace tag_amcl {
+
+struct LocalizerParams {
+  ParticleFilterParams filter;
+  MotionModelParams motion;
+  LaserModelParams laser;
+  double update_min_d = 0.2;          // m (amcl: update_min_d)
+  double update_min_a = M_PI / 6.0;   // rad (amcl: update_min_a)
+  int resample_interval = 2;          // filter updates per resampling (amcl)
+  uint64_t random_seed = 0;           // seed of the one Rng
+  // CONVERGING/GLOBAL -> TRACKING once the whole set is this tight.
+  double converged_sigma_xy = 0.25;   // m
+  double converged_sigma_yaw = 0.15;  // rad
+};
+
+std::vector<std::string> ValidateLocalizerParams(const LocalizerParams& params);
+
+struct ScanUpdate {
+  bool filter_updated = false;  // motion + measurement ran on this scan
+  bool resampled = false;
+  int valid_beams = 0;          // valid readings in the scan
+  int used_beams = 0;           // beams scored
+};
+
+class Localizer {
+ public:
+  // Throws std::invalid_argument with the validation messages when params are
+  // wrong. The map is shared (the node may replace it by a new Localizer).
+  Localizer(const LocalizerParams& params, std::shared_ptr<const OccupancyMap> map);
+
+  // A pose belief (base_link in map) from the user or a seed. State ->
+  // CONVERGING, or TRACKING when the covariance is already tight.
+  void setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covariance);
+  // Uniform particles over free space; false when the map has no free cell.
+  bool globalLocalization();
+  // The next scan updates the filter even without motion (amcl service).
+  void requestNoMotionUpdate() { force_update_ = true; }
+  // Back to UNINITIALIZED (e.g. time jumped backwards).
+  void reset();
+
+  // `odom_pose` is base_link in odom at the scan's stamp.
+  ScanUpdate processScan(const Pose2& odom_pose, const LaserScan& scan);
+
+  LocalizationState state() const { return state_; }
+  bool initialized() const { return state_ != LocalizationState::kUninitialized; }
+  // True once an estimate exists (after the first scan following a pose).
+  bool hasEstimate() const { return has_estimate_; }
+
+  // Estimate at the last filter update: base_link in map and its covariance
+  // (x, y, yaw; heaviest cluster).
+  const Pose2& estimate() const { return estimate_; }
+  const Eigen::Matrix3d& covariance() const { return covariance_; }
+  // Robot pose in the map for an odometry pose, through map -> odom.
+  Pose2 poseAt(const Pose2& odom_pose) const { return map_to_odom_ * odom_pose; }
+  const Pose2& mapToOdom() const { return map_to_odom_; }
+
+  const ParticleSet& particles() const { return filter_.particles(); }
+  ParticleSpread spread() const { return filter_.spread(); }
+  double wSlow() const { return filter_.wSlow(); }
+  double wFast() const { return filter_.wFast(); }
+  const LocalizerParams& params() const { return params_; }
+  const OccupancyMap& map() const { return *map_; }
+  const LikelihoodField& likelihoodField() const { return field_; }
+  uint64_t updateCount() const { return update_count_; }
+
+ private:
+  void updateEstimate(const Pose2& odom_pose);
+  void updateState();
+
+  const LocalizerParams params_;
+  std::shared_ptr<const OccupancyMap> map_;
+  Rng rng_;
+  LikelihoodField field_;
+  std::unique_ptr<MotionModel> motion_model_;
+  std::unique_ptr<SensorModel> sensor_model_;
+  ParticleFilter filter_;
+  BeamSelectionParams beam_selection_;
+  SelectedBeams beams_;
+
+  LocalizationState state_ = LocalizationState::kUninitialized;
+  bool has_odom_reference_ = false;  // amcl: pf_init_
+  Pose2 odom_at_last_update_;        // amcl: pf_odom_pose_
+  bool force_update_ = false;
+  int resample_count_ = 0;
+  uint64_t update_count_ = 0;
+  bool has_estimate_ = false;
+  Pose2 estimate_;
+  Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
+  Pose2 map_to_odom_;
+};
+
+}  // namespace tag_amcl

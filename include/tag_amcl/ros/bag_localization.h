@@ -1,0 +1,44 @@
+#pragma once
+// Runs the Localizer over a recorded bag without a ROS master, as fast as the
+// CPU allows: the same inputs tag_amcl_node sees (scans, tf odom -> base_link,
+// the laser mount from tf) fed to the same core in stamp order.
+
+#include <functional>
+#include <string>
+
+#include "tag_amcl/filter/localizer.h"
+#include "tag_amcl/ros/localizer_node_params.h"
+
+namespace tag_amcl {
+
+struct BagRunOptions {
+  std::string bag_path;
+  std::string scan_topic = "/scan";
+  double start_offset = 0.0;  // s after the first scan
+  double duration = -1.0;     // s of scans to process (< 0: to the end)
+};
+
+// Per scan: its stamp, the localizer after the scan, the update result and
+// the wall time spent in processScan.
+struct ScanRecord {
+  double stamp = 0.0;
+  Pose2 pose_in_map;
+  ScanUpdate update;
+  double update_ms = 0.0;
+};
+
+struct BagRunSummary {
+  int scans = 0;            // scans read in the range
+  int scans_processed = 0;  // scans with odometry available
+  int scans_without_odometry = 0;
+  int filter_updates = 0;
+  double cpu_seconds_in_filter = 0.0;
+};
+
+// Throws std::runtime_error with one line for an unreadable bag, a missing
+// topic or missing transforms at the first scan.
+BagRunSummary RunLocalizerOnBag(const BagRunOptions& options, const LocalizerNodeParams& params,
+                                Localizer* localizer,
+                                const std::function<void(const ScanRecord&)>& on_scan);
+
+}  // namespace tag_amcl

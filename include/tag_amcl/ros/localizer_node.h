@@ -1,0 +1,80 @@
+#pragma once
+// tag_amcl_node's ROS wiring: scans through a tf2 message filter, odometry
+// from tf, initial poses and services in; pose, particles, map -> odom tf,
+// status and diagnostics out. All localization happens in tag_amcl::Localizer.
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <message_filters/subscriber.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Empty.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "tag_amcl/filter/localizer.h"
+#include "tag_amcl/ros/localizer_node_params.h"
+
+namespace tag_amcl {
+
+class LocalizerNode {
+ public:
+  // Throws std::runtime_error with one line on a bad configuration (bad
+  // parameter, unreadable map file).
+  LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+ private:
+  void installMap(std::shared_ptr<const OccupancyMap> map);
+  void mapReceived(const nav_msgs::OccupancyGridConstPtr& msg);
+  void scanReceived(const sensor_msgs::LaserScanConstPtr& msg);
+  void scanDropped(const sensor_msgs::LaserScanConstPtr& msg,
+                   tf2_ros::filter_failure_reasons::FilterFailureReason reason);
+  void initialPoseReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg);
+  bool globalLocalizationService(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
+  bool noMotionUpdateService(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
+  void watchClock(const ros::SteadyTimerEvent&);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  bool lookupOdomPose(const ros::Time& stamp, Pose2* odom_pose, std::string* error);
+  bool laserMount(const std::string& laser_frame, const ros::Time& stamp,
+                  geometry_msgs::Transform* mount);
+  void resetAfterTimeJump();
+  void applyStartupPose();
+  void publishEstimate(const ros::Time& stamp, bool particles_changed);
+  void publishMapToOdom(const ros::Time& stamp);
+  void publishStatus(const ros::Time& stamp);
+
+  ros::NodeHandle nh_, private_nh_;
+  LocalizerNodeParams params_;
+  std::unique_ptr<Localizer> localizer_;
+
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  std::unique_ptr<message_filters::Subscriber<sensor_msgs::LaserScan>> scan_subscriber_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
+  ros::Subscriber initial_pose_subscriber_, map_subscriber_;
+  ros::Publisher pose_publisher_, particle_publisher_, status_publisher_;
+  ros::Publisher map_publisher_, map_metadata_publisher_;
+  ros::ServiceServer global_localization_server_, nomotion_server_;
+  ros::SteadyTimer clock_timer_;
+  diagnostic_updater::Updater diagnostics_;
+
+  std::map<std::string, geometry_msgs::Transform> laser_mounts_;  // static per frame
+  ros::Time last_scan_stamp_;
+  ros::Time last_clock_;
+  ros::WallTime last_particle_publish_;
+  ros::Time last_scan_received_;
+  bool map_received_ = false;
+  LocalizationState last_state_ = LocalizationState::kUninitialized;
+  uint64_t scans_processed_ = 0;
+};
+
+}  // namespace tag_amcl

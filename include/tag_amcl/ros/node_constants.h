@@ -1,0 +1,16 @@
+#pragma once
+// Default topic and service names of tag_amcl_node (ROS amcl's names).
+
+namespace tag_amcl {
+
+constexpr char kScanTopic[] = "scan";
+constexpr char kInitialPoseTopic[] = "initialpose";
+constexpr char kMapTopic[] = "map";
+constexpr char kMapMetadataTopic[] = "map_metadata";
+constexpr char kPoseTopic[] = "amcl_pose";
+constexpr char kParticleCloudTopic[] = "particlecloud";
+constexpr char kStatusTopic[] = "status";  // private: ~status
+constexpr char kGlobalLocalizationService[] = "global_localization";
+constexpr char kNoMotionUpdateService[] = "request_nomotion_update";
+
+}  // namespace tag_amcl

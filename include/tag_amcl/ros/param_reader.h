@@ -1,0 +1,88 @@
+#pragma once
+// One way to read parameters, two sources: the ROS parameter server (the
+// node) and a YAML file of the same keys (tag_amcl_offline). Loading code is
+// written once against this interface, so both programs read a parameter file
+// identically. Every key asked for is remembered, so keys that nothing reads
+// (typos) can be reported.
+
+#include <yaml-cpp/yaml.h>
+
+#include <ros/node_handle.h>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace tag_amcl {
+
+class ParamReader {
+ public:
+  virtual ~ParamReader() = default;
+  // Each returns true and sets *value when the key exists with a usable type;
+  // a key with the wrong type is recorded in errors() and returns false.
+  bool get(const std::string& key, double* value);
+  bool get(const std::string& key, int* value);
+  bool get(const std::string& key, bool* value);
+  bool get(const std::string& key, std::string* value);
+  bool has(const std::string& key) const { return hasKey(key); }
+
+  const std::vector<std::string>& errors() const { return errors_; }
+  // Keys present in the source that no get() asked for.
+  std::vector<std::string> unusedKeys() const;
+  // Where the values come from, for messages ("parameter", "file x.yaml").
+  virtual std::string sourceName() const = 0;
+
+ protected:
+  virtual bool hasKey(const std::string& key) const = 0;
+  virtual bool readDouble(const std::string& key, double* value) const = 0;
+  virtual bool readInt(const std::string& key, int* value) const = 0;
+  virtual bool readBool(const std::string& key, bool* value) const = 0;
+  virtual bool readString(const std::string& key, std::string* value) const = 0;
+  virtual std::vector<std::string> allKeys() const = 0;
+
+ private:
+  void typeError(const std::string& key, const char* type);
+  std::set<std::string> asked_;
+  std::vector<std::string> errors_;
+};
+
+// Keys of a flat YAML mapping (amcl-style parameter file).
+class YamlParamReader : public ParamReader {
+ public:
+  // Throws std::runtime_error with one line when the file is missing or malformed.
+  explicit YamlParamReader(const std::string& path);
+  // Overrides or adds a key (command-line options of the offline tool).
+  void set(const std::string& key, const std::string& value) { root_[key] = value; }
+  std::string sourceName() const override { return "file " + path_; }
+
+ protected:
+  bool hasKey(const std::string& key) const override;
+  bool readDouble(const std::string& key, double* value) const override;
+  bool readInt(const std::string& key, int* value) const override;
+  bool readBool(const std::string& key, bool* value) const override;
+  bool readString(const std::string& key, std::string* value) const override;
+  std::vector<std::string> allKeys() const override;
+
+ private:
+  std::string path_;
+  YAML::Node root_;
+};
+
+// Private parameters of a node (~key).
+class RosParamReader : public ParamReader {
+ public:
+  explicit RosParamReader(const ros::NodeHandle& private_nh) : nh_(private_nh) {}
+  std::string sourceName() const override { return "parameter " + nh_.getNamespace(); }
+
+ protected:
+  bool hasKey(const std::string& key) const override { return nh_.hasParam(key); }
+  bool readDouble(const std::string& key, double* value) const override;
+  bool readInt(const std::string& key, int* value) const override;
+  bool readBool(const std::string& key, bool* value) const override;
+  bool readString(const std::string& key, std::string* value) const override;
+  std::vector<std::string> allKeys() const override;
+
+ private:
+  ros::NodeHandle nh_;
+};
+
+}  // namespace tag_amcl

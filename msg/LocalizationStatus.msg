@@ -1,0 +1,19 @@
+# State of tag_amcl_node, published on ~status after every filter update and
+# on every state change.
+uint8 UNINITIALIZED=0   # no pose yet: waiting for initialpose, a tag seed or global localization
+uint8 GLOBAL=1          # particles spread over the free space of the map
+uint8 CONVERGING=2      # a pose was given or found; the set is still wide
+uint8 TRACKING=3        # the set is tight around one pose
+uint8 KIDNAPPED=4       # the estimate is believed wrong
+
+Header header          # stamp of the scan of the last update, frame = global_frame_id
+uint8 state
+string state_name
+uint32 particle_count
+float64 sigma_x         # m, weighted standard deviation of the whole particle set
+float64 sigma_y         # m
+float64 sigma_yaw       # rad, circular standard deviation
+float64 w_slow          # augmented-MCL averages (0 when recovery is off)
+float64 w_fast
+float64 last_seed_age   # s since the last tag seed, -1 if none
+uint64 update_count     # filter updates since start

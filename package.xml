@@ -1,0 +1,41 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>tag_amcl</name>
+  <version>0.1.0</version>
+  <description>
+    Particle-filter localization (LiDAR + odometry) for indoor mobile robots, interface-compatible
+    with ROS amcl, seeded and re-seeded from pairs of AprilTags with known map positions.
+    Reference platform: FESTO Robotino (omnidirectional base, SICK S300, Logitech C920).
+  </description>
+  <maintainer email="tag-amcl-dev@example.com">tag_amcl developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+
+  <depend>roscpp</depend>
+  <depend>rosbag</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>tf2_msgs</depend>
+  <depend>message_filters</depend>
+  <depend>eigen</depend>
+  <depend>libopencv-dev</depend>
+  <depend>yaml-cpp</depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
+
+  <export>
+  </export>
+</package>

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Builds tag_amcl (Release) in a catkin workspace under build/ws of the
+# repository: build/ws/src/tag_amcl links back to the repository root.
+# Usage: scripts/build.sh [extra catkin_make targets, e.g. tests]
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+set -eo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+WS="$ROOT/build/ws"
+mkdir -p "$WS/src"
+if [ ! -e "$WS/src/tag_amcl" ]; then ln -s "$ROOT" "$WS/src/tag_amcl"; fi
+cd "$WS"
+catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  -DCATKIN_ENABLE_TESTING=ON -j2 "$@"

@@ -1,0 +1,139 @@
+#include "tag_amcl/filter/localizer.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace tag_amcl {
+
+std::vector<std::string> ValidateLocalizerParams(const LocalizerParams& p) {
+  std::vector<std::string> errors = ValidateParticleFilterParams(p.filter);
+  for (auto& e : ValidateMotionModelParams(p.motion)) errors.push_back(e);
+  for (auto& e : ValidateLaserModelParams(p.laser)) errors.push_back(e);
+  if (!(p.update_min_d >= 0.0) || !std::isfinite(p.update_min_d)) {
+    errors.push_back("update_min_d (" + std::to_string(p.update_min_d) + ") must be >= 0");
+  }
+  if (!(p.update_min_a >= 0.0) || !std::isfinite(p.update_min_a)) {
+    errors.push_back("update_min_a (" + std::to_string(p.update_min_a) + ") must be >= 0");
+  }
+  if (p.resample_interval < 1) {
+    errors.push_back("resample_interval (" + std::to_string(p.resample_interval) + ") must be >= 1");
+  }
+  if (!(p.converged_sigma_xy > 0.0) || !(p.converged_sigma_yaw > 0.0)) {
+    errors.push_back("converged_sigma_xy and converged_sigma_yaw must be > 0");
+  }
+  return errors;
+}
+
+namespace {
+
+const LocalizerParams& Validated(const LocalizerParams& params) {
+  const std::vector<std::string> errors = ValidateLocalizerParams(params);
+  if (!errors.empty()) {
+    std::string all;
+    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+    throw std::invalid_argument(all);
+  }
+  return params;
+}
+
+}  // namespace
+
+Localizer::Localizer(const LocalizerParams& params, std::shared_ptr<const OccupancyMap> map)
+    : params_(Validated(params)),
+      map_(std::move(map)),
+      rng_(params.random_seed),
+      field_(*map_, params.laser.likelihood_max_dist),
+      motion_model_(CreateMotionModel(params.motion)),
+      sensor_model_(CreateSensorModel(params.laser, *map_, field_)),
+      filter_(params.filter, *map_, &rng_) {
+  beam_selection_ = params.laser.beams;
+  beam_selection_.keep_max_range = sensor_model_->usesMaxRangeReadings();
+}
+
+void Localizer::setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covariance) {
+  filter_.initGaussian(base_in_map, covariance);
+  // amcl: the next scan re-anchors odometry and updates without motion.
+  has_odom_reference_ = false;
+  resample_count_ = 0;
+  const bool tight = std::sqrt(covariance(0, 0)) <= params_.converged_sigma_xy &&
+                     std::sqrt(covariance(1, 1)) <= params_.converged_sigma_xy &&
+                     std::sqrt(covariance(2, 2)) <= params_.converged_sigma_yaw;
+  state_ = tight ? LocalizationState::kTracking : LocalizationState::kConverging;
+}
+
+bool Localizer::globalLocalization() {
+  if (!filter_.initUniform()) return false;
+  has_odom_reference_ = false;
+  resample_count_ = 0;
+  state_ = LocalizationState::kGlobal;
+  return true;
+}
+
+void Localizer::reset() {
+  state_ = LocalizationState::kUninitialized;
+  has_odom_reference_ = false;
+  has_estimate_ = false;
+  force_update_ = false;
+  resample_count_ = 0;
+  filter_.mutableParticles().resize(0);
+  map_to_odom_ = Pose2();
+}
+
+ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan) {
+  ScanUpdate result;
+  if (!initialized()) return result;
+
+  bool update = false;
+  if (!has_odom_reference_) {
+    // First scan after (re)initialisation: anchor odometry, weigh, no motion.
+    odom_at_last_update_ = odom_pose;
+    has_odom_reference_ = true;
+    update = true;
+  } else {
+    const double dx = odom_pose.x - odom_at_last_update_.x;
+    const double dy = odom_pose.y - odom_at_last_update_.y;
+    const double da = AngleDiff(odom_pose.yaw, odom_at_last_update_.yaw);
+    // amcl tests each axis separately (not the Euclidean distance).
+    update = std::fabs(dx) > params_.update_min_d || std::fabs(dy) > params_.update_min_d ||
+             std::fabs(da) > params_.update_min_a || force_update_;
+    if (update) filter_.applyMotion(*motion_model_, odom_at_last_update_, odom_pose);
+  }
+  force_update_ = false;
+  if (!update) return result;
+  odom_at_last_update_ = odom_pose;
+
+  result.valid_beams = SelectBeams(scan, beam_selection_, &beams_);
+  result.used_beams = static_cast<int>(beams_.size());
+  result.filter_updated = true;
+  ++update_count_;
+  // A scan without usable beams still carries the motion; it just cannot
+  // reweigh (the shell warns).
+  if (filter_.applyMeasurement(sensor_model_.get(), beams_)) {
+    if (++resample_count_ % params_.resample_interval == 0) result.resampled = filter_.resample();
+  }
+  updateEstimate(odom_pose);
+  updateState();
+  return result;
+}
+
+void Localizer::updateEstimate(const Pose2& odom_pose) {
+  const std::vector<PoseCluster> clusters = filter_.clusters();
+  if (clusters.empty()) return;
+  estimate_ = clusters.front().mean;
+  covariance_ = clusters.front().covariance;
+  map_to_odom_ = estimate_ * odom_pose.inverse();
+  has_estimate_ = true;
+}
+
+void Localizer::updateState() {
+  if (state_ != LocalizationState::kGlobal && state_ != LocalizationState::kConverging) return;
+  const ParticleSpread s = filter_.spread();
+  if (s.sigma_x <= params_.converged_sigma_xy && s.sigma_y <= params_.converged_sigma_xy &&
+      s.sigma_yaw <= params_.converged_sigma_yaw) {
+    state_ = LocalizationState::kTracking;
+  } else if (state_ == LocalizationState::kGlobal) {
+    state_ = LocalizationState::kConverging;
+  }
+}
+
+}  // namespace tag_amcl

@@ -1,0 +1,56 @@
+#include "tag_amcl/map/likelihood_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace tag_amcl {
+
+LikelihoodField::LikelihoodField(const OccupancyMap& map, double max_distance)
+    : origin_(map.origin()), resolution_(map.resolution()), width_(map.width()), height_(map.height()), max_distance_(max_distance) {
+  if (!(max_distance > 0.0) || max_distance > 65.0) {
+    throw std::invalid_argument("LikelihoodField: max distance " + std::to_string(max_distance) +
+                                " m must be in (0, 65]");
+  }
+  max_code_ = static_cast<uint16_t>(std::lround(max_distance / kQuantumMetres));
+  codes_.assign(static_cast<size_t>(width_) * height_, max_code_);
+  if (codes_.empty()) return;
+
+  // distanceTransform measures to the nearest zero pixel: occupied cells -> 0.
+  cv::Mat not_occupied(height_, width_, CV_8U);
+  bool any_occupied = false;
+  for (int j = 0; j < height_; ++j) {
+    for (int i = 0; i < width_; ++i) {
+      const bool occ = map.isOccupied(i, j);
+      any_occupied |= occ;
+      not_occupied.at<uint8_t>(j, i) = occ ? 0 : 255;
+    }
+  }
+  if (!any_occupied) return;  // every cell stays at max distance
+  cv::Mat distance_cells;
+  cv::distanceTransform(not_occupied, distance_cells, cv::DIST_L2, cv::DIST_MASK_PRECISE,
+                        CV_32F);
+  const double quanta_per_cell = map.resolution() / kQuantumMetres;
+  for (int j = 0; j < height_; ++j) {
+    const float* row = distance_cells.ptr<float>(j);
+    uint16_t* out = &codes_[static_cast<size_t>(j) * width_];
+    for (int i = 0; i < width_; ++i) {
+      const double q = std::min<double>(row[i] * quanta_per_cell, max_code_);
+      out[i] = static_cast<uint16_t>(std::lround(q));
+    }
+  }
+}
+
+double LikelihoodField::distanceAt(double wx, double wy) const {
+  const Pose2 grid_from_map = origin_.inverse();
+  double gx, gy;
+  grid_from_map.transformPoint(wx, wy, &gx, &gy);
+  const int i = static_cast<int>(std::floor(gx / resolution_));
+  const int j = static_cast<int>(std::floor(gy / resolution_));
+  if (i < 0 || j < 0 || i >= width_ || j >= height_) return max_distance_;
+  return distance(i, j);
+}
+
+}  // namespace tag_amcl

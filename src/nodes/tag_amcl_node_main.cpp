@@ -1,0 +1,18 @@
+// tag_amcl_node: particle-filter localization, a drop-in for ROS amcl.
+#include <ros/ros.h>
+
+#include <exception>
+
+#include "tag_amcl/ros/localizer_node.h"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "tag_amcl");
+  try {
+    tag_amcl::LocalizerNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("tag_amcl: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,402 @@
+#include "tag_amcl/ros/localizer_node.h"
+
+#include <geometry_msgs/PoseArray.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <tag_amcl/LocalizationStatus.h>
+
+#include <algorithm>
+#include <boost/bind/bind.hpp>
+#include <stdexcept>
+
+#include "tag_amcl/map/map_loader.h"
+#include "tag_amcl/ros/msg_conversion.h"
+#include "tag_amcl/ros/node_constants.h"
+#include "tag_amcl/ros/param_reader.h"
+
+namespace tag_amcl {
+namespace {
+
+// amcl parameters that are accepted for drop-in compatibility but have no
+// effect here (no need to warn about them).
+const char* const kAcceptedAmclKeys[] = {"save_pose_rate", "restore_defaults", "bag_scan_period",
+                                         "laser_model_type", "use_map_topic"};
+
+std::string StripSlash(const std::string& frame) {
+  return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame;
+}
+
+std::string JoinErrors(const std::vector<std::string>& errors) {
+  std::string all;
+  for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+  return all;
+}
+
+}  // namespace
+
+LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : nh_(nh), private_nh_(private_nh), diagnostics_(nh, private_nh) {
+  RosParamReader reader(private_nh_);
+  std::vector<std::string> errors;
+  params_ = LoadLocalizerNodeParams(&reader, &errors);
+  if (!errors.empty()) throw std::runtime_error("invalid parameters: " + JoinErrors(errors));
+  for (const std::string& key : reader.unusedKeys()) {
+    const bool accepted = std::any_of(std::begin(kAcceptedAmclKeys), std::end(kAcceptedAmclKeys),
+                                      [&key](const char* k) { return key == k; });
+    if (!accepted) ROS_WARN("tag_amcl: parameter ~%s is not a tag_amcl parameter (ignored)", key.c_str());
+  }
+  params_.global_frame_id = StripSlash(params_.global_frame_id);
+  params_.odom_frame_id = StripSlash(params_.odom_frame_id);
+  params_.base_frame_id = StripSlash(params_.base_frame_id);
+  if (params_.localizer.motion.type == MotionModelType::kDiff ||
+      params_.localizer.motion.type == MotionModelType::kOmni) {
+    ROS_WARN("tag_amcl: odom_model_type '%s' is amcl's legacy model (alphas used as standard "
+             "deviations); prefer '%s-corrected'",
+             ToString(params_.localizer.motion.type).c_str(),
+             ToString(params_.localizer.motion.type).c_str());
+  }
+
+  tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
+
+  pose_publisher_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>(kPoseTopic, 2, true);
+  particle_publisher_ = nh_.advertise<geometry_msgs::PoseArray>(kParticleCloudTopic, 2, true);
+  status_publisher_ = private_nh_.advertise<tag_amcl::LocalizationStatus>(kStatusTopic, 10, true);
+
+  if (!params_.map_file.empty()) {
+    std::shared_ptr<OccupancyMap> map;
+    try {
+      map = std::make_shared<OccupancyMap>(LoadMapFromYaml(params_.map_file));
+    } catch (const MapLoadError& e) {
+      throw std::runtime_error(std::string("~map_file: ") + e.what());
+    }
+    map_publisher_ = nh_.advertise<nav_msgs::OccupancyGrid>(kMapTopic, 1, true);
+    map_metadata_publisher_ = nh_.advertise<nav_msgs::MapMetaData>(kMapMetadataTopic, 1, true);
+    const nav_msgs::OccupancyGrid grid = ToOccupancyGrid(*map, params_.global_frame_id);
+    map_publisher_.publish(grid);
+    map_metadata_publisher_.publish(grid.info);
+    ROS_INFO("tag_amcl: loaded map %s (%dx%d cells, %.3f m/cell)", params_.map_file.c_str(),
+             map->width(), map->height(), map->resolution());
+    installMap(map);
+  } else {
+    map_subscriber_ = nh_.subscribe(kMapTopic, 1, &LocalizerNode::mapReceived, this);
+    ROS_INFO("tag_amcl: no ~map_file; waiting for a map on %s", map_subscriber_.getTopic().c_str());
+  }
+
+  scan_subscriber_ = std::make_unique<message_filters::Subscriber<sensor_msgs::LaserScan>>(
+      nh_, kScanTopic, 100);
+  scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(
+      *scan_subscriber_, *tf_buffer_, params_.odom_frame_id, 100, nh_);
+  scan_filter_->registerCallback(boost::bind(&LocalizerNode::scanReceived, this, boost::placeholders::_1));
+  scan_filter_->registerFailureCallback(boost::bind(&LocalizerNode::scanDropped, this, boost::placeholders::_1, boost::placeholders::_2));
+
+  initial_pose_subscriber_ =
+      nh_.subscribe(kInitialPoseTopic, 2, &LocalizerNode::initialPoseReceived, this);
+  global_localization_server_ = nh_.advertiseService(
+      kGlobalLocalizationService, &LocalizerNode::globalLocalizationService, this);
+  nomotion_server_ =
+      nh_.advertiseService(kNoMotionUpdateService, &LocalizerNode::noMotionUpdateService, this);
+
+  diagnostics_.setHardwareID("none");
+  diagnostics_.add("Localization", this, &LocalizerNode::diagnose);
+  // Wall-clock timer: it must keep running when simulated time jumps back.
+  clock_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.1), &LocalizerNode::watchClock, this);
+  last_clock_ = ros::Time::now();
+}
+
+void LocalizerNode::installMap(std::shared_ptr<const OccupancyMap> map) {
+  if (map->countFree() == 0) {
+    ROS_WARN("tag_amcl: the map has no free cell: global localization and recovery are disabled");
+  }
+  localizer_ = std::make_unique<Localizer>(params_.localizer, map);
+  map_received_ = true;
+  laser_mounts_.clear();
+  applyStartupPose();
+}
+
+void LocalizerNode::applyStartupPose() {
+  if (params_.has_initial_pose) {
+    localizer_->setPose(params_.initial_pose, params_.initial_covariance);
+    ROS_INFO("tag_amcl: initialized at initial_pose (%.3f, %.3f, %.3f)", params_.initial_pose.x,
+             params_.initial_pose.y, params_.initial_pose.yaw);
+  } else if (params_.global_localization_on_start) {
+    if (localizer_->globalLocalization()) ROS_INFO("tag_amcl: global localization on start");
+  } else {
+    ROS_INFO("tag_amcl: UNINITIALIZED; waiting for %s, a tag seed or %s",
+             nh_.resolveName(kInitialPoseTopic).c_str(),
+             nh_.resolveName(kGlobalLocalizationService).c_str());
+  }
+  publishStatus(ros::Time::now());
+}
+
+void LocalizerNode::mapReceived(const nav_msgs::OccupancyGridConstPtr& msg) {
+  if (params_.first_map_only && map_received_) return;
+  if (msg->info.width == 0 || msg->info.height == 0 ||
+      msg->data.size() != static_cast<size_t>(msg->info.width) * msg->info.height ||
+      !(msg->info.resolution > 0.0f)) {
+    ROS_ERROR("tag_amcl: ignoring malformed map on %s (%ux%u, %zu cells, resolution %f)",
+              map_subscriber_.getTopic().c_str(), msg->info.width, msg->info.height,
+              msg->data.size(), msg->info.resolution);
+    return;
+  }
+  if (StripSlash(msg->header.frame_id) != params_.global_frame_id) {
+    ROS_WARN("tag_amcl: map frame '%s' differs from global_frame_id '%s'",
+             msg->header.frame_id.c_str(), params_.global_frame_id.c_str());
+  }
+  ROS_INFO("tag_amcl: received a %ux%u map at %.3f m/cell", msg->info.width, msg->info.height,
+           msg->info.resolution);
+  installMap(std::make_shared<OccupancyMap>(FromOccupancyGrid(*msg)));
+}
+
+bool LocalizerNode::laserMount(const std::string& laser_frame, const ros::Time& stamp,
+                               geometry_msgs::Transform* mount) {
+  // Lasers are fixed to the base: look the mount up once per frame (amcl).
+  const auto it = laser_mounts_.find(laser_frame);
+  if (it != laser_mounts_.end()) {
+    *mount = it->second;
+    return true;
+  }
+  try {
+    *mount = tf_buffer_->lookupTransform(params_.base_frame_id, laser_frame, stamp).transform;
+  } catch (const tf2::TransformException& e) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: no transform from laser frame '%s' to '%s': %s",
+                      laser_frame.c_str(), params_.base_frame_id.c_str(), e.what());
+    return false;
+  }
+  laser_mounts_[laser_frame] = *mount;
+  return true;
+}
+
+bool LocalizerNode::lookupOdomPose(const ros::Time& stamp, Pose2* odom_pose, std::string* error) {
+  try {
+    *odom_pose = ToPose2(
+        tf_buffer_->lookupTransform(params_.odom_frame_id, params_.base_frame_id, stamp).transform);
+  } catch (const tf2::TransformException& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+void LocalizerNode::scanDropped(const sensor_msgs::LaserScanConstPtr& msg,
+                                tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+  ROS_WARN_THROTTLE(5.0,
+                    "tag_amcl: dropped scan in frame '%s' at %.3f: no transform to '%s' (%s); "
+                    "is odometry (tf %s -> %s) being published?",
+                    msg->header.frame_id.c_str(), msg->header.stamp.toSec(),
+                    params_.odom_frame_id.c_str(),
+                    reason == tf2_ros::filter_failure_reasons::OutTheBack ? "scan too old"
+                    : reason == tf2_ros::filter_failure_reasons::EmptyFrameID ? "empty frame_id"
+                                                                              : "transform unavailable",
+                    params_.odom_frame_id.c_str(), params_.base_frame_id.c_str());
+}
+
+void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
+  last_scan_received_ = ros::Time::now();
+  if (!localizer_) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: no map yet; scans are ignored");
+    return;
+  }
+  const ros::Time stamp = msg->header.stamp;
+  if (!last_scan_stamp_.isZero() && stamp < last_scan_stamp_) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring a scan stamped %.3f, older than the previous one (%.3f)",
+                      stamp.toSec(), last_scan_stamp_.toSec());
+    return;
+  }
+  geometry_msgs::Transform mount;
+  if (!laserMount(msg->header.frame_id, stamp, &mount)) return;
+  LaserScan scan;
+  if (!ToCoreScan(*msg, mount, params_.laser_angle_increment_override, &scan)) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: laser frame '%s' is tilted out of the ground plane; scans ignored",
+                      msg->header.frame_id.c_str());
+    return;
+  }
+  Pose2 odom_pose;
+  std::string error;
+  if (!lookupOdomPose(stamp, &odom_pose, &error)) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: no odometry (%s -> %s) at the scan's stamp: %s",
+                      params_.odom_frame_id.c_str(), params_.base_frame_id.c_str(), error.c_str());
+    return;
+  }
+  last_scan_stamp_ = stamp;
+  ++scans_processed_;
+
+  const ScanUpdate update = localizer_->processScan(odom_pose, scan);
+  if (update.filter_updated && update.used_beams == 0) {
+    ROS_WARN_THROTTLE(5.0,
+                      "tag_amcl: scan at %.3f has no usable range (%zu readings, all NaN, inf or "
+                      "outside [%.2f, %.2f] m); odometry only",
+                      stamp.toSec(), msg->ranges.size(), msg->range_min, msg->range_max);
+  }
+  if (update.filter_updated && localizer_->hasEstimate()) publishEstimate(stamp, true);
+  if (localizer_->hasEstimate()) publishMapToOdom(stamp);
+  if (update.filter_updated || localizer_->state() != last_state_) publishStatus(stamp);
+}
+
+void LocalizerNode::publishEstimate(const ros::Time& stamp, bool particles_changed) {
+  geometry_msgs::PoseWithCovarianceStamped pose;
+  pose.header.stamp = stamp;
+  pose.header.frame_id = params_.global_frame_id;
+  pose.pose.pose = ToPoseMsg(localizer_->estimate());
+  pose.pose.covariance = ToCovariance6(localizer_->covariance());
+  pose_publisher_.publish(pose);
+
+  const ros::WallTime now = ros::WallTime::now();
+  if (particles_changed && (params_.gui_publish_rate <= 0.0 ||
+                            (now - last_particle_publish_).toSec() >= 1.0 / params_.gui_publish_rate)) {
+    last_particle_publish_ = now;
+    geometry_msgs::PoseArray cloud;
+    cloud.header = pose.header;
+    const ParticleSet& particles = localizer_->particles();
+    cloud.poses.resize(particles.size());
+    for (size_t i = 0; i < particles.size(); ++i) cloud.poses[i] = ToPoseMsg(particles.pose(i));
+    particle_publisher_.publish(cloud);
+  }
+}
+
+void LocalizerNode::publishMapToOdom(const ros::Time& stamp) {
+  if (!params_.tf_broadcast) return;
+  geometry_msgs::TransformStamped tf;
+  // Post-dated, as amcl: the transform stays valid until the next scan.
+  tf.header.stamp = stamp + ros::Duration(params_.transform_tolerance);
+  tf.header.frame_id = params_.global_frame_id;
+  tf.child_frame_id = params_.odom_frame_id;
+  tf.transform = ToTransformMsg(localizer_->mapToOdom());
+  tf_broadcaster_.sendTransform(tf);
+}
+
+void LocalizerNode::publishStatus(const ros::Time& stamp) {
+  if (!localizer_) return;
+  const LocalizationState state = localizer_->state();
+  if (state != last_state_) {
+    ROS_INFO("tag_amcl: state %s -> %s", ToString(last_state_).c_str(), ToString(state).c_str());
+    last_state_ = state;
+  }
+  tag_amcl::LocalizationStatus status;
+  status.header.stamp = stamp;
+  status.header.frame_id = params_.global_frame_id;
+  status.state = static_cast<uint8_t>(state);
+  status.state_name = ToString(state);
+  status.particle_count = static_cast<uint32_t>(localizer_->particles().size());
+  if (!localizer_->particles().empty()) {
+    const ParticleSpread spread = localizer_->spread();
+    status.sigma_x = spread.sigma_x;
+    status.sigma_y = spread.sigma_y;
+    status.sigma_yaw = spread.sigma_yaw;
+  }
+  status.w_slow = localizer_->wSlow();
+  status.w_fast = localizer_->wFast();
+  status.last_seed_age = -1.0;
+  status.update_count = localizer_->updateCount();
+  status_publisher_.publish(status);
+}
+
+void LocalizerNode::initialPoseReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg) {
+  const std::string frame = StripSlash(msg->header.frame_id);
+  if (frame.empty()) {
+    ROS_WARN("tag_amcl: initial pose has an empty frame_id; assuming '%s'",
+             params_.global_frame_id.c_str());
+  } else if (frame != params_.global_frame_id) {
+    ROS_WARN("tag_amcl: ignoring initial pose in frame '%s'; initial poses must be in the global "
+             "frame '%s'",
+             frame.c_str(), params_.global_frame_id.c_str());
+    return;
+  }
+  if (!localizer_) {
+    ROS_WARN("tag_amcl: ignoring initial pose: no map yet");
+    return;
+  }
+  Pose2 pose = ToPose2(msg->pose.pose);
+  const Eigen::Matrix3d covariance = ToCovariance3(msg->pose.covariance);
+  if (!pose.isFinite() || !covariance.allFinite() || covariance.diagonal().minCoeff() < 0.0) {
+    ROS_WARN("tag_amcl: ignoring initial pose with non-finite values or negative variances");
+    return;
+  }
+  // The pose is for its stamp; the robot may have moved since. Carry it
+  // forward by the odometry between then and now (amcl does the same).
+  if (!msg->header.stamp.isZero()) {
+    try {
+      const geometry_msgs::TransformStamped motion = tf_buffer_->lookupTransform(
+          params_.base_frame_id, msg->header.stamp, params_.base_frame_id, ros::Time(0),
+          params_.odom_frame_id, ros::Duration(0.5));
+      // motion: base at the latest time expressed in base at the pose's stamp.
+      pose = pose * ToPose2(motion.transform);
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN("tag_amcl: could not move the initial pose from its stamp to now (%s); using it as given",
+               e.what());
+    }
+  }
+  localizer_->setPose(pose, covariance);
+  ROS_INFO("tag_amcl: initial pose (%.3f, %.3f, %.3f) received", pose.x, pose.y, pose.yaw);
+  publishStatus(ros::Time::now());
+}
+
+bool LocalizerNode::globalLocalizationService(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+  if (!localizer_) {
+    ROS_WARN("tag_amcl: global localization requested but there is no map yet");
+    return false;
+  }
+  if (!localizer_->globalLocalization()) {
+    ROS_ERROR("tag_amcl: global localization impossible: the map has no free cell");
+    return false;
+  }
+  ROS_INFO("tag_amcl: global localization: %zu particles over the free space",
+           localizer_->particles().size());
+  publishStatus(ros::Time::now());
+  return true;
+}
+
+bool LocalizerNode::noMotionUpdateService(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+  if (localizer_) localizer_->requestNoMotionUpdate();
+  ROS_INFO("tag_amcl: the next scan updates the filter without motion");
+  return true;
+}
+
+void LocalizerNode::watchClock(const ros::SteadyTimerEvent&) {
+  const ros::Time now = ros::Time::now();
+  // A bag restarted with --clock (or a simulator reset) sends time backwards:
+  // every cached transform and the filter's odometry anchor become invalid.
+  if (!last_clock_.isZero() && now + ros::Duration(1.0) < last_clock_) resetAfterTimeJump();
+  last_clock_ = now;
+  diagnostics_.update();
+}
+
+void LocalizerNode::resetAfterTimeJump() {
+  ROS_WARN("tag_amcl: time jumped backwards (%.3f -> %.3f): clearing tf and restarting the filter",
+           last_clock_.toSec(), ros::Time::now().toSec());
+  tf_buffer_->clear();
+  scan_filter_->clear();
+  laser_mounts_.clear();
+  last_scan_stamp_ = ros::Time();
+  if (localizer_) {
+    localizer_->reset();
+    applyStartupPose();
+  }
+}
+
+void LocalizerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  if (!localizer_) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no map");
+    return;
+  }
+  const LocalizationState state = localizer_->state();
+  status.add("state", ToString(state));
+  status.add("particles", localizer_->particles().size());
+  status.add("scans processed", scans_processed_);
+  status.add("filter updates", localizer_->updateCount());
+  if (localizer_->particles().empty()) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, ToString(state));
+    return;
+  }
+  const ParticleSpread spread = localizer_->spread();
+  status.add("sigma x (m)", spread.sigma_x);
+  status.add("sigma y (m)", spread.sigma_y);
+  status.add("sigma yaw (rad)", spread.sigma_yaw);
+  if (state == LocalizationState::kTracking &&
+      std::max(spread.sigma_x, spread.sigma_y) <= params_.diagnostics_sigma_xy_warn) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "tracking");
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, ToString(state));
+  }
+}
+
+}  // namespace tag_amcl

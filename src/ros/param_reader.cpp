@@ -1,0 +1,154 @@
+#include "tag_amcl/ros/param_reader.h"
+
+#include <XmlRpcValue.h>
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace tag_amcl {
+
+void ParamReader::typeError(const std::string& key, const char* type) {
+  errors_.push_back(sourceName() + ": '" + key + "' must be " + type);
+}
+
+bool ParamReader::get(const std::string& key, double* value) {
+  asked_.insert(key);
+  if (!hasKey(key)) return false;
+  if (readDouble(key, value)) return true;
+  typeError(key, "a number");
+  return false;
+}
+
+bool ParamReader::get(const std::string& key, int* value) {
+  asked_.insert(key);
+  if (!hasKey(key)) return false;
+  if (readInt(key, value)) return true;
+  typeError(key, "an integer");
+  return false;
+}
+
+bool ParamReader::get(const std::string& key, bool* value) {
+  asked_.insert(key);
+  if (!hasKey(key)) return false;
+  if (readBool(key, value)) return true;
+  typeError(key, "true or false");
+  return false;
+}
+
+bool ParamReader::get(const std::string& key, std::string* value) {
+  asked_.insert(key);
+  if (!hasKey(key)) return false;
+  if (readString(key, value)) return true;
+  typeError(key, "a string");
+  return false;
+}
+
+std::vector<std::string> ParamReader::unusedKeys() const {
+  std::vector<std::string> unused;
+  for (const std::string& key : allKeys()) {
+    if (!asked_.count(key)) unused.push_back(key);
+  }
+  return unused;
+}
+
+// --- YAML -------------------------------------------------------------------
+
+YamlParamReader::YamlParamReader(const std::string& path) : path_(path) {
+  std::ifstream probe(path);
+  if (!probe) throw std::runtime_error("parameter file " + path + " does not exist or cannot be read");
+  try {
+    root_ = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("parameter file " + path + " is not valid YAML: " + e.what());
+  }
+  if (root_.IsNull()) root_ = YAML::Node(YAML::NodeType::Map);
+  if (!root_.IsMap()) throw std::runtime_error("parameter file " + path + " must be a mapping of key: value");
+}
+
+bool YamlParamReader::hasKey(const std::string& key) const { return bool(root_[key]); }
+
+bool YamlParamReader::readDouble(const std::string& key, double* value) const {
+  try {
+    *value = root_[key].as<double>();
+    return true;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+bool YamlParamReader::readInt(const std::string& key, int* value) const {
+  try {
+    *value = root_[key].as<int>();
+    return true;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+bool YamlParamReader::readBool(const std::string& key, bool* value) const {
+  try {
+    *value = root_[key].as<bool>();
+    return true;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+bool YamlParamReader::readString(const std::string& key, std::string* value) const {
+  if (!root_[key].IsScalar()) return false;
+  *value = root_[key].as<std::string>();
+  return true;
+}
+
+std::vector<std::string> YamlParamReader::allKeys() const {
+  std::vector<std::string> keys;
+  for (const auto& kv : root_) keys.push_back(kv.first.as<std::string>());
+  return keys;
+}
+
+// --- ROS parameter server -----------------------------------------------------
+
+bool RosParamReader::readDouble(const std::string& key, double* value) const {
+  if (nh_.getParam(key, *value)) return true;
+  int as_int;  // "1" in a launch file arrives as an int
+  if (nh_.getParam(key, as_int)) {
+    *value = as_int;
+    return true;
+  }
+  return false;
+}
+
+bool RosParamReader::readInt(const std::string& key, int* value) const {
+  if (nh_.getParam(key, *value)) return true;
+  double as_double;  // accept 500.0 for an integer, refuse 500.5
+  if (nh_.getParam(key, as_double) && std::floor(as_double) == as_double) {
+    *value = static_cast<int>(as_double);
+    return true;
+  }
+  return false;
+}
+
+bool RosParamReader::readBool(const std::string& key, bool* value) const {
+  if (nh_.getParam(key, *value)) return true;
+  int as_int;
+  if (nh_.getParam(key, as_int) && (as_int == 0 || as_int == 1)) {
+    *value = as_int == 1;
+    return true;
+  }
+  return false;
+}
+
+bool RosParamReader::readString(const std::string& key, std::string* value) const {
+  return nh_.getParam(key, *value);
+}
+
+std::vector<std::string> RosParamReader::allKeys() const {
+  std::vector<std::string> keys;
+  XmlRpc::XmlRpcValue all;
+  if (!nh_.getParam("", all) || all.getType() != XmlRpc::XmlRpcValue::TypeStruct) return keys;
+  for (auto it = all.begin(); it != all.end(); ++it) keys.push_back(it->first);
+  return keys;
+}
+
+}  // namespace tag_amcl
