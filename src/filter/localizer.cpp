@@ -93,9 +93,11 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
     const double dx = odom_pose.x - odom_at_last_update_.x;
     const double dy = odom_pose.y - odom_at_last_update_.y;
     const double da = AngleDiff(odom_pose.yaw, odom_at_last_update_.yaw);
-    // amcl tests each axis separately (not the Euclidean distance).
-    update = std::fabs(dx) > params_.update_min_d || std::fabs(dy) > params_.update_min_d ||
-             std::fabs(da) > params_.update_min_a || force_update_;
+    // The distance travelled, as amcl's documentation says. (amcl's code tests
+    // |dx| and |dy| separately, so a diagonal move of 1.41·update_min_d can
+    // pass without an update.)
+    update = std::hypot(dx, dy) > params_.update_min_d || std::fabs(da) > params_.update_min_a ||
+             force_update_;
     if (update) filter_.applyMotion(*motion_model_, odom_at_last_update_, odom_pose);
   }
   force_update_ = false;
@@ -108,10 +110,14 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   ++update_count_;
   // A scan without usable beams still carries the motion; it just cannot
   // reweigh (the shell warns).
-  if (filter_.applyMeasurement(sensor_model_.get(), beams_)) {
-    if (++resample_count_ % params_.resample_interval == 0) result.resampled = filter_.resample();
-  }
+  const bool weighed = filter_.applyMeasurement(sensor_model_.get(), beams_);
+  // The estimate comes from the weighted posterior, before resampling: the
+  // resampled set describes the same belief with added sampling noise (amcl
+  // takes its estimate after resampling).
   updateEstimate(odom_pose);
+  if (weighed && ++resample_count_ % params_.resample_interval == 0) {
+    result.resampled = filter_.resample();
+  }
   updateState();
   return result;
 }

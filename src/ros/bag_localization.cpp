@@ -69,7 +69,8 @@ BagRunSummary RunLocalizerOnBag(const BagRunOptions& options, const LocalizerNod
     Pose2 odom_pose;
     try {
       odom_pose = ToPose2(
-          tf_buffer.lookupTransform(params.odom_frame_id, params.base_frame_id, msg->header.stamp)
+          tf_buffer.lookupTransform(params.odom_frame_id, params.base_frame_id,
+                                    msg->header.stamp + ros::Duration(params.odom_time_offset))
               .transform);
     } catch (const tf2::TransformException&) {
       ++summary.scans_without_odometry;

@@ -212,7 +212,7 @@ void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
   }
   Pose2 odom_pose;
   std::string error;
-  if (!lookupOdomPose(stamp, &odom_pose, &error)) {
+  if (!lookupOdomPose(stamp + ros::Duration(params_.odom_time_offset), &odom_pose, &error)) {
     ROS_WARN_THROTTLE(5.0, "tag_amcl: no odometry (%s -> %s) at the scan's stamp: %s",
                       params_.odom_frame_id.c_str(), params_.base_frame_id.c_str(), error.c_str());
     return;

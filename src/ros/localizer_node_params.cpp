@@ -53,6 +53,7 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   r->get("beam_skip_threshold", &l.laser.beam_skip_threshold);
   r->get("beam_skip_error_threshold", &l.laser.beam_skip_error_threshold);
   r->get("laser_angle_increment_override", &p.laser_angle_increment_override);
+  r->get("odom_time_offset", &p.odom_time_offset);
 
   // Ours.
   int seed = 0;
@@ -105,6 +106,9 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   }
   if (!(p.laser_angle_increment_override >= 0.0)) {
     errors->push_back("laser_angle_increment_override must be >= 0 (0 keeps the scan's)");
+  }
+  if (!(std::fabs(p.odom_time_offset) <= 1.0)) {
+    errors->push_back("odom_time_offset (" + std::to_string(p.odom_time_offset) + ") must be within [-1, 1] s");
   }
   for (auto& e : ValidateLocalizerParams(l)) errors->push_back(e);
   return p;

@@ -32,6 +32,9 @@ struct LocalizerNodeParams {
   // Beam angles: replace the scan's angle_increment (0: keep). For logs whose
   // LaserScan increment is known wrong (the Freiburg logs: see data README).
   double laser_angle_increment_override = 0.0;
+  // Odometry is looked up at scan stamp + this offset (s). For drivers whose
+  // odometry stamps lag or lead the laser's (ACES log: -0.08 s). 0: as amcl.
+  double odom_time_offset = 0.0;
   double diagnostics_sigma_xy_warn = 0.5;  // m, /diagnostics warns above this spread
 };
 
