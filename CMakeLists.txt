@@ -15,6 +15,7 @@ find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+pkg_check_modules(APRILTAG REQUIRED apriltag)
 
 add_message_files(FILES LocalizationStatus.msg)
 generate_messages(DEPENDENCIES std_msgs)
@@ -27,24 +28,30 @@ catkin_package(
 
 # ---------------------------------------------------------------------------
 # Core: C++17 + Eigen + OpenCV + yaml-cpp, no ROS headers.
-file(GLOB CORE_SOURCES
-  src/common/*.cpp src/map/*.cpp src/filter/*.cpp)
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
+  src/common/*.cpp src/map/*.cpp src/filter/*.cpp src/tags/*.cpp src/features/*.cpp src/sim/*.cpp)
 add_library(tag_amcl_core ${CORE_SOURCES})
 target_include_directories(tag_amcl_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
-  ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
-target_link_libraries(tag_amcl_core ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES})
+  ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS} ${APRILTAG_INCLUDE_DIRS})
+target_link_libraries(tag_amcl_core ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES} ${APRILTAG_LIBRARIES})
 
 # ---------------------------------------------------------------------------
 # ROS shells.
-file(GLOB ROS_SOURCES src/ros/*.cpp)
+file(GLOB ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
 add_library(tag_amcl_ros ${ROS_SOURCES})
 target_include_directories(tag_amcl_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(tag_amcl_ros tag_amcl_core ${catkin_LIBRARIES})
 add_dependencies(tag_amcl_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
-foreach(node tag_amcl_node tag_amcl_offline)
-  add_executable(${node} src/nodes/${node}_main.cpp)
-  target_link_libraries(${node} tag_amcl_ros)
+# Every src/nodes/<program>_main.cpp is one program.
+file(GLOB NODE_MAINS CONFIGURE_DEPENDS src/nodes/*_main.cpp)
+set(PROGRAMS "")
+foreach(main_source ${NODE_MAINS})
+  get_filename_component(main_name ${main_source} NAME_WE)
+  string(REGEX REPLACE "_main$" "" program ${main_name})
+  add_executable(${program} ${main_source})
+  target_link_libraries(${program} tag_amcl_ros)
+  list(APPEND PROGRAMS ${program})
 endforeach()
 
 # ---------------------------------------------------------------------------
@@ -54,7 +61,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/benchmarks/filter_bench.cpp)
   target_link_libraries(filter_bench tag_amcl_core)
 endif()
 
-install(TARGETS tag_amcl_core tag_amcl_ros tag_amcl_node tag_amcl_offline
+install(TARGETS tag_amcl_core tag_amcl_ros ${PROGRAMS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -66,7 +73,7 @@ install(DIRECTORY launch config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINAT
 # every test/ros/*.test is a rostest.
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  file(GLOB_RECURSE UNIT_TESTS test/unit/*_test.cpp)
+  file(GLOB_RECURSE UNIT_TESTS CONFIGURE_DEPENDS test/unit/*_test.cpp)
   foreach(test_source ${UNIT_TESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(${test_name} ${test_source})
@@ -76,7 +83,7 @@ if(CATKIN_ENABLE_TESTING)
       TAG_AMCL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
 
-  file(GLOB ROS_TEST_SOURCES test/ros/*_test.cpp)
+  file(GLOB ROS_TEST_SOURCES CONFIGURE_DEPENDS test/ros/*_test.cpp)
   foreach(test_source ${ROS_TEST_SOURCES})
     get_filename_component(test_name ${test_source} NAME_WE)
     add_executable(${test_name} EXCLUDE_FROM_ALL ${test_source})
@@ -84,7 +91,7 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(${test_name} PRIVATE test)
     add_dependencies(tests ${test_name})
   endforeach()
-  file(GLOB ROS_TESTS test/ros/*.test)
+  file(GLOB ROS_TESTS CONFIGURE_DEPENDS test/ros/*.test)
   foreach(rostest_file ${ROS_TESTS})
     add_rostest(${rostest_file})
   endforeach()

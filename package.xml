@@ -32,6 +32,7 @@
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
+  <depend>apriltag</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

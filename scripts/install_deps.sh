@@ -22,7 +22,7 @@ PACKAGES=(
   python3-diagnostic-msgs python3-tf2-msgs libtf2-msgs-dev
   python3-tf2-ros
   # math, images, config
-  libeigen3-dev libopencv-dev libyaml-cpp-dev
+  libeigen3-dev libopencv-dev libyaml-cpp-dev libapriltag-dev
   # bags, tests, tools
   librosbag-dev python3-rosbag python3-rostest librostest-dev
   python3-rospy python3-roslaunch
