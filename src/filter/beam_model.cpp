@@ -10,18 +10,24 @@ BeamModel::BeamModel(const LaserModelParams& params, const OccupancyMap& map,
     : params_(params), map_(map), field_(field) {}
 
 double BeamModel::castRay(double x, double y, double angle, double max_range) const {
-  const double c = std::cos(angle), s = std::sin(angle);
+  // March in the grid frame (cells of size res from the map's origin).
+  const Pose2 start_in_grid = map_.origin().inverse() * Pose2(x, y, angle);
+  const double c = std::cos(start_in_grid.yaw), s = std::sin(start_in_grid.yaw);
   const double res = map_.resolution();
+  const double extent_x = map_.width() * res, extent_y = map_.height() * res;
   double travelled = 0.0;
   while (travelled < max_range) {
-    int i, j;
-    map_.worldToCell(x + c * travelled, y + s * travelled, &i, &j);
-    if (!map_.inBounds(i, j)) return max_range;
+    const double gx = start_in_grid.x + c * travelled, gy = start_in_grid.y + s * travelled;
+    const int i = static_cast<int>(std::floor(gx / res)), j = static_cast<int>(std::floor(gy / res));
+    // Leaving the map counts as a hit, as amcl's map_calc_range.
+    if (!map_.inBounds(i, j)) return std::min(travelled, max_range);
     if (!map_.isFree(i, j)) return travelled;
     // The field is the distance between cell centres: an obstacle's edge can
-    // be up to half a diagonal closer, so step a little short of it.
+    // be up to half a diagonal closer, so step a little short of it; never
+    // step over the map's edge either.
     const double clearance = field_.distance(i, j) - 0.75 * res;
-    travelled += std::max(clearance, 0.5 * res);
+    const double to_edge = std::min(std::min(gx, extent_x - gx), std::min(gy, extent_y - gy));
+    travelled += std::max(std::min(clearance, to_edge), 0.5 * res);
   }
   return max_range;
 }

@@ -14,13 +14,19 @@ void OmniMotionModel::apply(const Pose2& odom_before, const Pose2& odom_now,
   const double motion_bearing = AngleDiff(std::atan2(dy, dx), odom_before.yaw);
 
   const MotionModelParams& a = params_;
-  double sd_trans = a.alpha3 * trans * trans + a.alpha1 * rot * rot;
-  double sd_rot = a.alpha4 * rot * rot + a.alpha2 * trans * trans;
-  double sd_strafe = a.alpha1 * rot * rot + a.alpha5 * trans * trans;
+  double sd_trans, sd_rot, sd_strafe;
   if (corrected_) {
-    sd_trans = std::sqrt(sd_trans);
-    sd_rot = std::sqrt(sd_rot);
-    sd_strafe = std::sqrt(sd_strafe);
+    // amcl's omni-corrected: the alphas have their documented roles
+    // (alpha1 rotation from rotation, alpha4 translation from rotation).
+    sd_trans = std::sqrt(a.alpha3 * trans * trans + a.alpha4 * rot * rot);
+    sd_rot = std::sqrt(a.alpha1 * rot * rot + a.alpha2 * trans * trans);
+    sd_strafe = std::sqrt(a.alpha4 * rot * rot + a.alpha5 * trans * trans);
+  } else {
+    // amcl's legacy omni: alpha1/alpha4 swapped and variances used as
+    // standard deviations.
+    sd_trans = a.alpha3 * trans * trans + a.alpha1 * rot * rot;
+    sd_rot = a.alpha4 * rot * rot + a.alpha2 * trans * trans;
+    sd_strafe = a.alpha1 * rot * rot + a.alpha5 * trans * trans;
   }
 
   double* x = particles->x();

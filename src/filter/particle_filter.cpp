@@ -117,8 +117,11 @@ bool ParticleFilter::applyMeasurement(SensorModel* model, const SelectedBeams& b
     particles_.setUniformWeights();
     return true;
   }
-  // Mean weight Σ w_i p_i / N for augmented MCL (weights were normalised).
-  const double w_avg = std::exp(max_ll) * shifted_total / static_cast<double>(n);
+  // Average measurement likelihood Σ w_i p_i for augmented MCL (weights were
+  // normalised). amcl divides this by N once more, which makes w_fast/w_slow
+  // drop whenever KLD sampling grows the set and injects random particles
+  // into a healthy filter; the plain weighted average does not.
+  const double w_avg = std::exp(max_ll) * shifted_total;
   if (params_.recovery_alpha_slow > 0.0 || params_.recovery_alpha_fast > 0.0) {
     if (std::isfinite(w_avg)) {
       w_slow_ = w_slow_ == 0.0 ? w_avg : w_slow_ + params_.recovery_alpha_slow * (w_avg - w_slow_);

@@ -115,23 +115,24 @@ OccupancyMap MapFromImage(const unsigned char* pixels, int width, int height, in
     // Image row 0 is the top of the map; grid row 0 is the bottom.
     const int j = height - 1 - row;
     for (int i = 0; i < width; ++i) {
-      const int value = pixels[static_cast<size_t>(row) * stride + i];
+      int value = pixels[static_cast<size_t>(row) * stride + i];
+      if (meta.negate) value = 255 - value;
       int8_t& cell = cells[static_cast<size_t>(j) * width + i];
       if (meta.mode == "raw") {
+        // map_server stores the raw byte; values above 100 make no sense in
+        // an OccupancyGrid and are clamped.
         cell = static_cast<int8_t>(value > 100 ? 100 : value);
         continue;
       }
-      if (has_alpha && meta.mode == "scale" && alpha[static_cast<size_t>(row) * stride + i] < 255) {
-        cell = -1;
-        continue;
-      }
-      // map_server: dark is occupied unless negate.
-      const double occ = meta.negate ? value / 255.0 : (255.0 - value) / 255.0;
+      // map_server: dark is occupied (after negate); a fully transparent
+      // pixel between the thresholds is unknown even in scale mode.
+      const bool transparent = has_alpha && alpha[static_cast<size_t>(row) * stride + i] == 0;
+      const double occ = (255.0 - value) / 255.0;
       if (occ > meta.occupied_thresh) {
         cell = 100;
       } else if (occ < meta.free_thresh) {
         cell = 0;
-      } else if (meta.mode == "scale") {
+      } else if (meta.mode == "scale" && !transparent) {
         const double ratio = (occ - meta.free_thresh) / (meta.occupied_thresh - meta.free_thresh);
         cell = static_cast<int8_t>(1 + 98 * ratio);
       } else {

@@ -16,6 +16,7 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   r->get("recovery_alpha_slow", &l.filter.recovery_alpha_slow);
   r->get("recovery_alpha_fast", &l.filter.recovery_alpha_fast);
   r->get("selective_resampling", &l.filter.selective_resampling);
+  r->get("selective_resampling_ratio", &l.filter.selective_resampling_ratio);  // ours
   r->get("update_min_d", &l.update_min_d);
   r->get("update_min_a", &l.update_min_a);
   r->get("resample_interval", &l.resample_interval);

@@ -79,7 +79,8 @@ bool ToCoreScan(const sensor_msgs::LaserScan& msg, const geometry_msgs::Transfor
   // Where the laser's x axis and z axis point in the base frame.
   const tf2::Vector3 x_axis = rotation * tf2::Vector3(1, 0, 0);
   const tf2::Vector3 z_axis = rotation * tf2::Vector3(0, 0, 1);
-  if (std::fabs(z_axis.z()) < 0.9) return false;
+  // Also refuses a zero quaternion (NaN axes).
+  if (!(std::fabs(z_axis.z()) >= 0.9)) return false;
   const bool upside_down = z_axis.z() < 0.0;
 
   out->ranges = msg.ranges;

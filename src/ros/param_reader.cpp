@@ -77,13 +77,18 @@ bool YamlParamReader::readDouble(const std::string& key, double* value) const {
   }
 }
 
+// The same spellings as the ROS reader accepts, so one file means the same
+// to the node and to the offline tool.
 bool YamlParamReader::readInt(const std::string& key, int* value) const {
   try {
     *value = root_[key].as<int>();
     return true;
   } catch (const YAML::Exception&) {
-    return false;
   }
+  double as_double;
+  if (!readDouble(key, &as_double) || std::floor(as_double) != as_double) return false;
+  *value = static_cast<int>(as_double);
+  return true;
 }
 
 bool YamlParamReader::readBool(const std::string& key, bool* value) const {
@@ -91,8 +96,16 @@ bool YamlParamReader::readBool(const std::string& key, bool* value) const {
     *value = root_[key].as<bool>();
     return true;
   } catch (const YAML::Exception&) {
+  }
+  int as_int;
+  try {
+    as_int = root_[key].as<int>();
+  } catch (const YAML::Exception&) {
     return false;
   }
+  if (as_int != 0 && as_int != 1) return false;
+  *value = as_int == 1;
+  return true;
 }
 
 bool YamlParamReader::readString(const std::string& key, std::string* value) const {

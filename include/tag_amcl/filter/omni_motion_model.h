@@ -2,8 +2,9 @@
 // Omnidirectional (holonomic) odometry model: translation along the direction
 // of motion, a strafe across it, and a rotation, each with noise (amcl's omni
 // model, alpha5 for the strafe). `corrected` selects amcl's "omni-corrected",
-// where the alpha terms are variances (their square root is the standard
-// deviation); legacy "omni" uses them as standard deviations, as amcl does.
+// where the alpha terms are variances with their documented roles (their
+// square root is the standard deviation); legacy "omni" uses them as standard
+// deviations with alpha1/alpha4 swapped, as amcl does.
 // The Robotino is holonomic: omni-corrected is its default.
 
 #include "tag_amcl/filter/motion_model.h"

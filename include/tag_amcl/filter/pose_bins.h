@@ -20,7 +20,7 @@ class PoseBins {
  public:
   static constexpr int kNone = -1;
 
-  explicit PoseBins(const BinSize& size = BinSize()) : size_(size) {}
+  explicit PoseBins(const BinSize& size = BinSize()) : size_(size) { reset(16); }
 
   // Empties the set and makes room for at least `max_bins` distinct bins.
   void reset(size_t max_bins);
