@@ -34,6 +34,14 @@ add_library(tag_amcl_core ${CORE_SOURCES})
 target_include_directories(tag_amcl_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
   ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS} ${APRILTAG_INCLUDE_DIRS})
 target_link_libraries(tag_amcl_core ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES} ${APRILTAG_LIBRARIES})
+# No fused multiply-add contraction: results must not depend on -march (same
+# seed, same numbers) and the SIMD sensor loop must match the scalar one.
+target_compile_options(tag_amcl_core PRIVATE -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  # The AVX2 sensor loop is chosen at run time, so the build stays baseline x86-64.
+  set_source_files_properties(src/filter/endpoint_term_sum_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  target_compile_definitions(tag_amcl_core PRIVATE TAG_AMCL_WITH_AVX2)
+endif()
 
 # ---------------------------------------------------------------------------
 # ROS shells.

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "beam_endpoint_codes.h"
+#include "endpoint_term_sum.h"
 
 namespace tag_amcl {
 
@@ -26,16 +26,12 @@ void LikelihoodFieldModel::computeLogLikelihood(const SelectedBeams& beams,
                                                 const ParticleSet& particles,
                                                 double* log_likelihood) {
   if (beams.range_max != table_range_max_) rebuildTable(beams.range_max);
-  const internal::GridView grid(field_);
-  const float* table = cubed_term_by_code_.data();
   const size_t n = particles.size();
-  for (size_t i = 0; i < n; ++i) {
-    float sum = 0.0f;
-    internal::ForEachEndpointCode(grid, beams, particles.pose(i),
-                                  [&sum, table](int, uint16_t code) { sum += table[code]; });
-    // amcl starts its sum at 1: p = 1 + Σ pz^3.
-    log_likelihood[i] = std::log(1.0 + static_cast<double>(sum));
-  }
+  sums_.resize(n);
+  internal::SumEndpointTerms(internal::GridView(field_), beams, particles,
+                             cubed_term_by_code_.data(), sums_.data());
+  // amcl starts its sum at 1: p = 1 + Σ pz^3.
+  for (size_t i = 0; i < n; ++i) log_likelihood[i] = std::log(1.0 + static_cast<double>(sums_[i]));
 }
 
 }  // namespace tag_amcl

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "beam_endpoint_codes.h"
+#include "endpoint_term_sum.h"
 
 namespace tag_amcl {
 
@@ -34,12 +34,9 @@ void LikelihoodFieldProbModel::computeLogLikelihood(const SelectedBeams& beams,
   const size_t n_beams = beams.size();
 
   if (!params_.do_beamskip || n_beams == 0) {
-    for (size_t i = 0; i < n; ++i) {
-      float sum = 0.0f;
-      internal::ForEachEndpointCode(grid, beams, particles.pose(i),
-                                    [&sum, table](int, uint16_t code) { sum += table[code]; });
-      log_likelihood[i] = sum;
-    }
+    sums_.resize(n);
+    internal::SumEndpointTerms(grid, beams, particles, table, sums_.data());
+    for (size_t i = 0; i < n; ++i) log_likelihood[i] = sums_[i];
     return;
   }
 

@@ -147,9 +147,14 @@ bool ParticleFilter::resample() {
   // KLD size: count the bins of a systematic resample of the current size,
   // take the bound for that many bins, and resample again at that size while
   // the bound still moves (at most three passes, each O(N)).
-  size_t target = n;
   const double offset = rng_->uniform();
-  for (int pass = 0; pass < 3; ++pass) {
+  size_t target = n;
+  if (params_.min_particles == params_.max_particles) {
+    // Fixed size: the bound is clamped to it anyway, so skip the bin count.
+    target = static_cast<size_t>(params_.max_particles);
+    SystematicResample(particles_, target, offset, &scratch_);
+  }
+  for (int pass = 0; pass < 3 && params_.min_particles != params_.max_particles; ++pass) {
     SystematicResample(particles_, target, offset, &scratch_);
     bins_.reset(target);
     for (size_t i = 0; i < target; ++i) bins_.insert(scratch_.x()[i], scratch_.y()[i], scratch_.yaw()[i]);

@@ -15,8 +15,9 @@ LikelihoodField::LikelihoodField(const OccupancyMap& map, double max_distance)
                                 " m must be in (0, 65]");
   }
   max_code_ = static_cast<uint16_t>(std::lround(max_distance / kQuantumMetres));
-  codes_.assign(static_cast<size_t>(width_) * height_, max_code_);
-  if (codes_.empty()) return;
+  // One element of padding: the SIMD sensor loop reads codes 32 bits at a time.
+  codes_.assign(static_cast<size_t>(width_) * height_ + 1, max_code_);
+  if (width_ == 0 || height_ == 0) return;
 
   // distanceTransform measures to the nearest zero pixel: occupied cells -> 0.
   cv::Mat not_occupied(height_, width_, CV_8U);
@@ -38,7 +39,7 @@ LikelihoodField::LikelihoodField(const OccupancyMap& map, double max_distance)
     uint16_t* out = &codes_[static_cast<size_t>(j) * width_];
     for (int i = 0; i < width_; ++i) {
       const double q = std::min<double>(row[i] * quanta_per_cell, max_code_);
-      out[i] = static_cast<uint16_t>(std::lround(q));
+      out[i] = static_cast<uint16_t>(q + 0.5);  // q >= 0: rounds like lround, 5x faster
     }
   }
 }

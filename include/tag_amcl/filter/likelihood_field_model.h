@@ -27,6 +27,7 @@ class LikelihoodFieldModel : public SensorModel {
   const LikelihoodField& field_;
   std::vector<float> cubed_term_by_code_;  // (z_hit·N + z_rand/range_max)^3
   double table_range_max_ = -1.0;
+  std::vector<float> sums_;  // per particle, reused
 };
 
 }  // namespace tag_amcl

@@ -30,6 +30,7 @@ class LikelihoodFieldProbModel : public SensorModel {
   std::vector<uint16_t> codes_;
   std::vector<int> explained_count_;
   std::vector<unsigned char> keep_beam_;
+  std::vector<float> sums_;  // per particle, reused
 };
 
 }  // namespace tag_amcl

@@ -31,9 +31,9 @@ TEST(Rng, SeedZeroIsUsable) {
   EXPECT_TRUE(varied);
 }
 
-TEST(Rng, ReseedRestartsTheSequenceAndDropsTheSpareGaussian) {
+TEST(Rng, ReseedRestartsTheSequence) {
   Rng a(7);
-  a.gaussian();  // leaves a spare value behind
+  a.gaussian();
   a.reseed(7);
   Rng b(7);
   for (int i = 0; i < 10; ++i) EXPECT_EQ(a.gaussian(), b.gaussian());
@@ -111,6 +111,32 @@ TEST(Rng, GaussianMeanAndStandardDeviation) {
   EXPECT_NEAR(sd, 1.0, 0.01);
   // P(|g| > 3) = 0.0027: about 540 of 200000.
   EXPECT_NEAR(beyond_3_sigma, 540, 120);
+}
+
+// The ziggurat's layers, wedges and tail together must give the normal
+// density everywhere: binned frequencies against the normal CDF.
+TEST(Rng, GaussianHistogramMatchesTheNormalDistribution) {
+  Rng rng(21);
+  const int n = 1000000;
+  const double bin = 0.25, lo = -4.5;
+  std::vector<int> counts(36, 0);
+  int tail_positive = 0, tail_negative = 0;
+  for (int i = 0; i < n; ++i) {
+    const double g = rng.gaussian();
+    const int k = static_cast<int>(std::floor((g - lo) / bin));
+    if (k >= 0 && k < 36) ++counts[k];
+    tail_positive += g > 3.4426;  // drawn by the tail algorithm
+    tail_negative += g < -3.4426;
+  }
+  auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  for (int k = 0; k < 36; ++k) {
+    const double expected = n * (cdf(lo + (k + 1) * bin) - cdf(lo + k * bin));
+    // 5 standard deviations of a binomial count, at least 5 counts.
+    EXPECT_NEAR(counts[k], expected, std::max(5.0, 5.0 * std::sqrt(expected))) << "bin " << k;
+  }
+  // P(g > 3.4426) = 2.88e-4: about 288 each side.
+  EXPECT_NEAR(tail_positive, 288, 85);
+  EXPECT_NEAR(tail_negative, 288, 85);
 }
 
 TEST(Rng, GaussianWithSigma) {
