@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "beam_term_table.h"
 #include "endpoint_term_sum.h"
 
 namespace tag_amcl {
@@ -11,14 +12,8 @@ LikelihoodFieldModel::LikelihoodFieldModel(const LaserModelParams& params,
     : params_(params), field_(field) {}
 
 void LikelihoodFieldModel::rebuildTable(double range_max) {
-  const double denominator = 2.0 * params_.sigma_hit * params_.sigma_hit;
-  const double rand_term = range_max > 0.0 ? params_.z_rand / range_max : 0.0;
-  cubed_term_by_code_.resize(field_.maxCode() + 1);
-  for (size_t code = 0; code < cubed_term_by_code_.size(); ++code) {
-    const double d = code * LikelihoodField::kQuantumMetres;
-    const double pz = params_.z_hit * std::exp(-d * d / denominator) + rand_term;
-    cubed_term_by_code_[code] = static_cast<float>(pz * pz * pz);
-  }
+  internal::BuildBeamTermTable(params_, field_, range_max, [](double pz) { return pz * pz * pz; },
+                               &cubed_term_by_code_);
   table_range_max_ = range_max;
 }
 

@@ -1,7 +1,9 @@
 #include "tag_amcl/filter/likelihood_field_prob_model.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "beam_term_table.h"
 #include "endpoint_term_sum.h"
 
 namespace tag_amcl {
@@ -11,16 +13,11 @@ LikelihoodFieldProbModel::LikelihoodFieldProbModel(const LaserModelParams& param
     : params_(params), field_(field) {}
 
 void LikelihoodFieldProbModel::rebuildTable(double range_max) {
-  const double denominator = 2.0 * params_.sigma_hit * params_.sigma_hit;
-  const double rand_term = range_max > 0.0 ? params_.z_rand / range_max : 0.0;
-  log_term_by_code_.resize(field_.maxCode() + 1);
-  for (size_t code = 0; code < log_term_by_code_.size(); ++code) {
-    const double d = code * LikelihoodField::kQuantumMetres;
-    const double pz = params_.z_hit * std::exp(-d * d / denominator) + rand_term;
-    // pz can reach 0 only with z_rand = 0 far from walls; floor it so one
-    // beam cannot veto a particle with -inf.
-    log_term_by_code_[code] = static_cast<float>(std::log(std::max(pz, 1e-300)));
-  }
+  // pz can reach 0 only with z_rand = 0 far from walls; floor it so one beam
+  // cannot veto a particle with -inf.
+  internal::BuildBeamTermTable(params_, field_, range_max,
+                               [](double pz) { return std::log(std::max(pz, 1e-300)); },
+                               &log_term_by_code_);
   table_range_max_ = range_max;
 }
 
