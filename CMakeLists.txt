@@ -10,7 +10,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs diagnostic_msgs
-  diagnostic_updater tf2 tf2_ros tf2_geometry_msgs tf2_msgs message_filters message_generation)
+  diagnostic_updater tf2 tf2_ros tf2_geometry_msgs tf2_msgs message_filters message_generation
+  rosgraph_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PkgConfig REQUIRED)
@@ -74,7 +75,7 @@ install(TARGETS tag_amcl_core tag_amcl_ros ${PROGRAMS}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config maps scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------
 # Tests: every test/unit/**/*_test.cpp is one gtest binary (no ROS master);

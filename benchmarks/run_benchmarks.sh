@@ -2,11 +2,11 @@
 # Runs filter_bench from a workspace built by scripts/build.sh (builds
 # nothing) and keeps its output in build/benchmarks/filter_bench.txt.
 # Usage: benchmarks/run_benchmarks.sh [filter_bench arguments, e.g. --quick]
-#   TAG_AMCL_WS=/some/dir      workspace of the binary (default build/ws)
+#   TAG_AMCL_WS=/some/dir      workspace of the binary (default build/.ws)
 #   TAG_AMCL_BENCH_OUT=file    where to keep the output
 set -eo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
-WS="${TAG_AMCL_WS:-$ROOT/build/ws}"
+WS="${TAG_AMCL_WS:-$ROOT/build/.ws}"
 BIN="$WS/devel/lib/tag_amcl/filter_bench"
 if [ ! -x "$BIN" ]; then
   echo "run_benchmarks.sh: $BIN not found; build it first:" >&2

@@ -16,7 +16,7 @@ PACKAGES=(
   libdiagnostic-updater-dev
   # messages
   ros-std-msgs ros-geometry-msgs ros-nav-msgs ros-sensor-msgs ros-visualization-msgs
-  libstd-srvs-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev
+  libstd-srvs-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libros-rosgraph-msgs-dev
   libsensor-msgs-dev libvisualization-msgs-dev libdiagnostic-msgs-dev
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs
   python3-diagnostic-msgs python3-tf2-msgs libtf2-msgs-dev

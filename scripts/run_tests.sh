@@ -6,7 +6,7 @@
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 set -o pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
-WS="${TAG_AMCL_WS:-$ROOT/build/ws}"
+WS="${TAG_AMCL_WS:-$ROOT/build/.ws}"
 RESULTS="$WS/build/test_results"
 
 if ! "$ROOT/scripts/build.sh" all tests; then

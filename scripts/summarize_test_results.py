@@ -31,7 +31,7 @@ def count(results_dir):
 
 
 def main():
-    results_dir = sys.argv[1] if len(sys.argv) > 1 else "build/ws/build/test_results"
+    results_dir = sys.argv[1] if len(sys.argv) > 1 else "build/.ws/build/test_results"
     passed, failed, skipped = count(results_dir)
     for name in failed:
         print(f"FAILED  {name}")

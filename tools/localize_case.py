@@ -26,7 +26,7 @@ from tag_amcl_tools.trajectory import load_trajectory  # noqa: E402
 
 
 def default_offline_binary():
-    workspace = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", "ws"))
+    workspace = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
     return os.path.join(workspace, "devel", "lib", "tag_amcl", "tag_amcl_offline")
 
 

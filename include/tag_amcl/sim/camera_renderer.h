@@ -1,0 +1,90 @@
+#pragma once
+// Renders what the robot's C920 sees: the world through a pinhole camera with
+// plumb_bob distortion (PinholeCameraModel), AprilTags drawn from
+// libapriltag's own code tables, pixel noise, optional motion blur.
+//
+// Walls and floor come from SceneRenderer. Each tag is then projected, and
+// only the pixels of its bounding box are visited: a pixel whose four
+// corners fall in the same tag cell takes that cell's shade, a pixel across
+// a cell or border edge is supersampled n x n (ray / tag-plane
+// intersections), which is what makes the detector's sub-pixel edge fit
+// behave as on a real image. A tag is hidden where the scene in front of it
+// is nearer (a machine, a wall).
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "tag_amcl/common/pose2.h"
+#include "tag_amcl/common/random.h"
+#include "tag_amcl/sim/camera_calibration.h"
+#include "tag_amcl/sim/pinhole_camera_model.h"
+#include "tag_amcl/sim/scene_renderer.h"
+#include "tag_amcl/sim/world.h"
+
+namespace tag_amcl {
+
+struct CameraRenderParams {
+  std::string encoding = "mono8";  // mono8 | bgr8 (sensor_msgs/Image encodings)
+  int tag_supersampling = 4;       // n x n samples in a tag pixel across an edge
+  SceneRenderParams scene;         // walls and floor (edge_samples, threshold)
+  float tag_white = 235.0f;        // albedo of the printed white (0..255)
+  float tag_black = 22.0f;         // albedo of the printed black
+  double gain = 1.0;               // exposure: rendered value = gain * shade
+  double noise_sigma = 2.0;        // grey levels, Gaussian per pixel and channel
+  // Motion blur: the frame is the mean of `motion_blur_samples` renders over
+  // the exposure ending at the stamp. 0: off (a sharp frame at the stamp).
+  double motion_blur_exposure = 0.0;  // s
+  int motion_blur_samples = 4;
+  double occlusion_tolerance = 0.03;  // m: a tag this far behind the scene still shows
+};
+
+std::vector<std::string> ValidateCameraRenderParams(const CameraRenderParams& params,
+                                                    const std::string& prefix = "sensors.camera.");
+
+class CameraRenderer {
+ public:
+  // `optical_in_base`: the camera's optical frame (z forward, x right,
+  // y down) in base_link. Throws std::invalid_argument on bad parameters.
+  CameraRenderer(const CameraRenderParams& params, const CameraCalibration& calibration,
+                 const Eigen::Isometry3d& optical_in_base, const World& world);
+
+  // One frame with base_link at each of `base_in_map` (one pose: sharp; more:
+  // their mean, for motion blur), noise from `rng` (nullptr: none). The image
+  // is CV_8UC1 (mono8) or CV_8UC3 (bgr8).
+  void render(const std::vector<Pose2>& base_in_map, Rng* rng, cv::Mat* image);
+  void render(const Pose2& base_in_map, Rng* rng, cv::Mat* image) {
+    render(std::vector<Pose2>{base_in_map}, rng, image);
+  }
+
+  const PinholeCameraModel& model() const { return model_; }
+  const CameraCalibration& calibration() const { return calibration_; }
+  const CameraRenderParams& params() const { return params_; }
+  const Eigen::Isometry3d& opticalInBase() const { return optical_in_base_; }
+  int channels() const { return channels_; }
+  // Pixels of the last frame that were supersampled (scene edges, tag edges).
+  int lastSceneEdgePixels() const { return scene_->lastEdgePixels(); }
+  int lastTagEdgePixels() const { return last_tag_edges_; }
+
+ private:
+  void renderTags(const Pose2& base_in_map, float* color, const float* depth);
+
+  const CameraRenderParams params_;
+  const CameraCalibration calibration_;
+  const PinholeCameraModel model_;
+  const Eigen::Isometry3d optical_in_base_;
+  const World& world_;
+  int channels_ = 1;
+  // Unit rays (optical frame) through the (w+1) x (h+1) pixel corners.
+  std::vector<Eigen::Vector3f> corner_rays_;
+  std::unique_ptr<SceneRenderer> scene_;
+  std::vector<float> color_, depth_, accum_;
+  std::vector<int> classes_;
+  int last_tag_edges_ = 0;
+  float light_dir_[3];
+  float ambient_ = 0, diffuse_ = 0, inv_atten2_ = 0;
+};
+
+}  // namespace tag_amcl

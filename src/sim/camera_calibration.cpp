@@ -1,0 +1,105 @@
+#include "tag_amcl/sim/camera_calibration.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace tag_amcl {
+namespace {
+
+[[noreturn]] void Fail(const std::string& file, const std::string& what) {
+  throw std::runtime_error("camera calibration " + file + ": " + what);
+}
+
+std::vector<double> ReadMatrix(const YAML::Node& root, const std::string& key, int rows, int cols,
+                               const std::string& file, bool required) {
+  const YAML::Node node = root[key];
+  if (!node) {
+    if (required) Fail(file, "missing field '" + key + "'");
+    return {};
+  }
+  const YAML::Node data = node["data"];
+  if (!data || !data.IsSequence()) Fail(file, "field '" + key + "' needs a 'data' list");
+  if (node["rows"] && node["cols"] && rows > 0) {
+    if (node["rows"].as<int>(-1) != rows || node["cols"].as<int>(-1) != cols) {
+      Fail(file, "field '" + key + "' must be " + std::to_string(rows) + "x" + std::to_string(cols));
+    }
+  }
+  std::vector<double> out;
+  for (const YAML::Node& v : data) {
+    try {
+      out.push_back(v.as<double>());
+    } catch (const YAML::Exception&) {
+      Fail(file, "field '" + key + "' must hold numbers");
+    }
+    if (!std::isfinite(out.back())) Fail(file, "field '" + key + "' must hold finite numbers");
+  }
+  if (rows > 0 && out.size() != static_cast<size_t>(rows * cols)) {
+    Fail(file, "field '" + key + "' has " + std::to_string(out.size()) + " numbers, expected " +
+                   std::to_string(rows * cols));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> ValidateCameraCalibration(const CameraCalibration& c) {
+  std::vector<std::string> errors;
+  if (c.width <= 0 || c.height <= 0) {
+    errors.push_back("image_width x image_height (" + std::to_string(c.width) + "x" +
+                     std::to_string(c.height) + ") must be positive");
+  }
+  if (!(c.K(0, 0) > 0.0) || !(c.K(1, 1) > 0.0)) errors.push_back("camera_matrix fx and fy must be > 0");
+  if (c.K(2, 0) != 0.0 || c.K(2, 1) != 0.0 || c.K(2, 2) != 1.0 || c.K(1, 0) != 0.0) {
+    errors.push_back("camera_matrix must be upper triangular with K[2][2] = 1");
+  }
+  if (c.distortion_model != "plumb_bob" && c.distortion_model != "none") {
+    errors.push_back("distortion_model '" + c.distortion_model + "' is not supported (plumb_bob or none)");
+  }
+  if (c.D.size() > 5) {
+    errors.push_back("distortion_coefficients has " + std::to_string(c.D.size()) +
+                     " numbers; plumb_bob takes at most 5 (k1 k2 p1 p2 k3)");
+  }
+  return errors;
+}
+
+CameraCalibration LoadCameraCalibration(const std::string& yaml_path) {
+  std::ifstream probe(yaml_path);
+  if (!probe) Fail(yaml_path, "file does not exist or cannot be read");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(yaml_path);
+  } catch (const YAML::Exception& e) {
+    Fail(yaml_path, std::string("is not valid YAML: ") + e.what());
+  }
+  if (!root.IsMap()) Fail(yaml_path, "top level must be a mapping");
+  CameraCalibration c;
+  try {
+    if (!root["image_width"] || !root["image_height"]) Fail(yaml_path, "missing image_width / image_height");
+    c.width = root["image_width"].as<int>();
+    c.height = root["image_height"].as<int>();
+    c.camera_name = root["camera_name"] ? root["camera_name"].as<std::string>() : "camera";
+    c.distortion_model = root["distortion_model"] ? root["distortion_model"].as<std::string>() : "none";
+  } catch (const YAML::Exception&) {
+    Fail(yaml_path, "image_width / image_height must be integers, camera_name / distortion_model strings");
+  }
+  const std::vector<double> k = ReadMatrix(root, "camera_matrix", 3, 3, yaml_path, true);
+  for (int r = 0; r < 3; ++r) for (int q = 0; q < 3; ++q) c.K(r, q) = k[r * 3 + q];
+  c.D = ReadMatrix(root, "distortion_coefficients", -1, -1, yaml_path, false);
+  const std::vector<double> rect = ReadMatrix(root, "rectification_matrix", 3, 3, yaml_path, false);
+  if (!rect.empty()) for (int r = 0; r < 3; ++r) for (int q = 0; q < 3; ++q) c.R(r, q) = rect[r * 3 + q];
+  const std::vector<double> proj = ReadMatrix(root, "projection_matrix", 3, 4, yaml_path, false);
+  if (!proj.empty()) {
+    for (int r = 0; r < 3; ++r) for (int q = 0; q < 4; ++q) c.P(r, q) = proj[r * 4 + q];
+  } else {
+    c.P.leftCols<3>() = c.K;
+  }
+  const std::vector<std::string> errors = ValidateCameraCalibration(c);
+  if (!errors.empty()) Fail(yaml_path, errors.front());
+  return c;
+}
+
+}  // namespace tag_amcl

@@ -1,0 +1,104 @@
+#include "tag_amcl/sim/scenario.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace tag_amcl {
+namespace {
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+RobotPath Scenario::makePath() const {
+  if (path_is_velocity_script) return RobotPath::FromVelocityCommands(velocity_start, velocity_commands);
+  return RobotPath::FromWaypoints(waypoints);
+}
+
+std::vector<std::string> ValidateScenario(const Scenario& s) {
+  std::vector<std::string> errors;
+  auto append = [&](const std::vector<std::string>& more) {
+    errors.insert(errors.end(), more.begin(), more.end());
+  };
+  if (!std::isfinite(s.start_time) || s.start_time <= 0.0) {
+    errors.push_back("start_time (" + Num(s.start_time) + ") must be > 0 (ROS time 0 means 'no time')");
+  }
+  if (!std::isfinite(s.duration)) errors.push_back("duration must be a number");
+  append(ValidateWorldParams(s.world));
+  try {
+    s.makePath();
+  } catch (const std::exception& e) {
+    errors.push_back(std::string("robot: ") + e.what());
+  }
+  for (size_t k = 0; k < s.kidnaps.size(); ++k) {
+    const KidnapEvent& e = s.kidnaps[k];
+    if (!(e.t > 0.0)) errors.push_back("events: kidnap at t = " + Num(e.t) + " must be after the start (t > 0)");
+  }
+  for (const DropoutEvent& d : s.dropouts) {
+    if (d.sensor != "laser" && d.sensor != "camera" && d.sensor != "omnicam" && d.sensor != "odometry") {
+      errors.push_back("events: dropout sensor '" + d.sensor + "' must be laser, camera, omnicam or odometry");
+    }
+    if (!(d.end > d.start)) {
+      errors.push_back("events: dropout of " + d.sensor + " needs start (" + Num(d.start) + ") < end (" +
+                       Num(d.end) + ")");
+    }
+  }
+  if (s.laser_enabled) append(ValidateLaserSimParams(s.laser));
+  append(ValidateOdometrySimParams(s.odometry));
+  if (s.camera.enabled) {
+    if (!(s.camera.rate > 0.0) || s.camera.rate > 120.0) {
+      errors.push_back("sensors.camera.rate (" + Num(s.camera.rate) + ") must be in (0, 120] Hz");
+    }
+    if (!s.camera.camera_in_base.isFinite()) errors.push_back("sensors.camera.mount must be finite numbers");
+    for (const std::string& e : ValidateCameraCalibration(s.camera.calibration)) {
+      errors.push_back("sensors.camera.calibration: " + e);
+    }
+    append(ValidateCameraRenderParams(s.camera.render));
+    if (s.camera.frame_id.empty() || s.camera.optical_frame_id.empty()) {
+      errors.push_back("sensors.camera frame ids must not be empty");
+    }
+  }
+  if (s.omnicam.enabled) {
+    if (!(s.omnicam.rate > 0.0) || s.omnicam.rate > 120.0) {
+      errors.push_back("sensors.omnicam.rate (" + Num(s.omnicam.rate) + ") must be in (0, 120] Hz");
+    }
+    if (!s.omnicam.omnicam_in_base.isFinite()) errors.push_back("sensors.omnicam.mount must be finite numbers");
+    for (const std::string& e : ValidateOmniCameraCalibration(s.omnicam.calibration)) {
+      errors.push_back("sensors.omnicam.calibration: " + e);
+    }
+    append(ValidateOmniCameraRenderParams(s.omnicam.render));
+    if (s.omnicam.omnicam_in_base.z >= s.world.wall_height) {
+      errors.push_back("sensors.omnicam.mount z (" + Num(s.omnicam.omnicam_in_base.z) +
+                       ") must be below world.wall_height");
+    }
+  }
+  if (s.camera.enabled && s.camera.camera_in_base.z >= s.world.wall_height) {
+    errors.push_back("sensors.camera.mount z (" + Num(s.camera.camera_in_base.z) + ") must be below world.wall_height");
+  }
+  if (!std::isfinite(s.ground_truth.rate)) errors.push_back("sensors.ground_truth.rate must be a number");
+  if (s.ground_truth.rate <= 0.0 && !s.laser_enabled) {
+    errors.push_back("sensors.ground_truth.rate must be > 0 when the laser is disabled");
+  }
+  // Frame ids must be distinct: one tf tree.
+  std::vector<std::string> frames = {s.odometry.frame_id, s.odometry.child_frame_id};
+  if (s.laser_enabled) frames.push_back(s.laser.frame_id);
+  if (s.camera.enabled) {
+    frames.push_back(s.camera.frame_id);
+    frames.push_back(s.camera.optical_frame_id);
+  }
+  if (s.omnicam.enabled) frames.push_back(s.omnicam.frame_id);
+  for (size_t a = 0; a < frames.size(); ++a) {
+    for (size_t b = a + 1; b < frames.size(); ++b) {
+      if (frames[a] == frames[b]) errors.push_back("frame id '" + frames[a] + "' is used by two frames");
+    }
+  }
+  if (s.ground_truth.frame_id == s.odometry.frame_id) {
+    errors.push_back("sensors.ground_truth.frame_id must differ from the odometry frame ('" +
+                     s.odometry.frame_id + "')");
+  }
+  return errors;
+}
+
+}  // namespace tag_amcl
