@@ -19,7 +19,7 @@ PACKAGES=(
   libstd-srvs-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libros-rosgraph-msgs-dev
   libsensor-msgs-dev libvisualization-msgs-dev libdiagnostic-msgs-dev
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs
-  python3-diagnostic-msgs python3-tf2-msgs libtf2-msgs-dev
+  python3-diagnostic-msgs python3-tf2-msgs libtf2-msgs-dev python3-std-srvs
   python3-tf2-ros
   # math, images, config
   libeigen3-dev libopencv-dev libyaml-cpp-dev libapriltag-dev

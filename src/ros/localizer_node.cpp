@@ -5,7 +5,6 @@
 #include <tag_amcl/LocalizationStatus.h>
 
 #include <algorithm>
-#include <boost/bind/bind.hpp>
 #include <stdexcept>
 
 #include "tag_amcl/map/map_loader.h"
@@ -82,12 +81,12 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     ROS_INFO("tag_amcl: no ~map_file; waiting for a map on %s", map_subscriber_.getTopic().c_str());
   }
 
-  scan_subscriber_ = std::make_unique<message_filters::Subscriber<sensor_msgs::LaserScan>>(
-      nh_, kScanTopic, 100);
-  scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(
-      *scan_subscriber_, *tf_buffer_, params_.odom_frame_id, 100, nh_);
-  scan_filter_->registerCallback(boost::bind(&LocalizerNode::scanReceived, this, boost::placeholders::_1));
-  scan_filter_->registerFailureCallback(boost::bind(&LocalizerNode::scanDropped, this, boost::placeholders::_1, boost::placeholders::_2));
+  ScanQueue::Params queue_params;
+  queue_params.target_frame = params_.odom_frame_id;
+  scan_queue_ = std::make_unique<ScanQueue>(queue_params);
+  scan_subscriber_ = nh_.subscribe(kScanTopic, 100, &LocalizerNode::scanReceived, this);
+  scan_poll_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.005), &LocalizerNode::pollPendingScans,
+                                           this, /*oneshot=*/false, /*autostart=*/false);
 
   initial_pose_subscriber_ =
       nh_.subscribe(kInitialPoseTopic, 2, &LocalizerNode::initialPoseReceived, this);
@@ -177,17 +176,13 @@ bool LocalizerNode::lookupOdomPose(const ros::Time& stamp, Pose2* odom_pose, std
   return true;
 }
 
-void LocalizerNode::scanDropped(const sensor_msgs::LaserScanConstPtr& msg,
-                                tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+void LocalizerNode::scanDropped(const sensor_msgs::LaserScanConstPtr& msg, const std::string& why) {
   ROS_WARN_THROTTLE(5.0,
-                    "tag_amcl: dropped scan in frame '%s' at %.3f: no transform to '%s' (%s); "
-                    "is odometry (tf %s -> %s) being published?",
+                    "tag_amcl: dropped scan in frame '%s' at %.3f: no transform to '%s' at its stamp "
+                    "(%s); is odometry (tf %s -> %s) being published?",
                     msg->header.frame_id.c_str(), msg->header.stamp.toSec(),
-                    params_.odom_frame_id.c_str(),
-                    reason == tf2_ros::filter_failure_reasons::OutTheBack ? "scan too old"
-                    : reason == tf2_ros::filter_failure_reasons::EmptyFrameID ? "empty frame_id"
-                                                                              : "transform unavailable",
-                    params_.odom_frame_id.c_str(), params_.base_frame_id.c_str());
+                    params_.odom_frame_id.c_str(), why.c_str(), params_.odom_frame_id.c_str(),
+                    params_.base_frame_id.c_str());
 }
 
 void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
@@ -196,8 +191,39 @@ void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
     ROS_WARN_THROTTLE(5.0, "tag_amcl: no map yet; scans are ignored");
     return;
   }
+  const ros::Time now = ros::Time::now();
+  if (msg->header.stamp > now + ros::Duration(1.0)) {
+    // Ahead of the clock: either left over from before time jumped back
+    // (expected for a moment after the reset) or a clock out of sync.
+    if ((ros::WallTime::now() - last_time_jump_).toSec() > 5.0) {
+      ROS_WARN_THROTTLE(5.0, "tag_amcl: dropped a scan stamped %.3f, %.1f s ahead of the clock",
+                        msg->header.stamp.toSec(), (msg->header.stamp - now).toSec());
+    }
+    return;
+  }
+  scan_queue_->push(msg, now);
+  processPendingScans();
+}
+
+void LocalizerNode::pollPendingScans(const ros::SteadyTimerEvent&) { processPendingScans(); }
+
+void LocalizerNode::processPendingScans() {
+  scan_queue_->process(
+      *tf_buffer_, ros::Time::now(), [this](const sensor_msgs::LaserScanConstPtr& scan) { processScan(scan); },
+      [this](const sensor_msgs::LaserScanConstPtr& scan, const std::string& why) { scanDropped(scan, why); });
+  // Poll tf only while something waits for it.
+  if (scan_queue_->empty()) {
+    scan_poll_timer_.stop();
+  } else {
+    scan_poll_timer_.start();
+  }
+}
+
+void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   const ros::Time stamp = msg->header.stamp;
-  if (!last_scan_stamp_.isZero() && stamp < last_scan_stamp_) {
+  // Scans arrive in stamp order; one much older than the last processed is
+  // stale (a slightly older one is harmless: odometry moves either way).
+  if (!last_scan_stamp_.isZero() && stamp + ros::Duration(1.0) < last_scan_stamp_) {
     ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring a scan stamped %.3f, older than the previous one (%.3f)",
                       stamp.toSec(), last_scan_stamp_.toSec());
     return;
@@ -217,7 +243,7 @@ void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
                       params_.odom_frame_id.c_str(), params_.base_frame_id.c_str(), error.c_str());
     return;
   }
-  last_scan_stamp_ = stamp;
+  last_scan_stamp_ = std::max(last_scan_stamp_, stamp);
   ++scans_processed_;
 
   const ScanUpdate update = localizer_->processScan(odom_pose, scan);
@@ -363,14 +389,18 @@ void LocalizerNode::watchClock(const ros::SteadyTimerEvent&) {
 void LocalizerNode::resetAfterTimeJump() {
   ROS_WARN("tag_amcl: time jumped backwards (%.3f -> %.3f): clearing tf and restarting the filter",
            last_clock_.toSec(), ros::Time::now().toSec());
+  last_time_jump_ = ros::WallTime::now();
   tf_buffer_->clear();
-  scan_filter_->clear();
+  scan_queue_->clear();
   laser_mounts_.clear();
   last_scan_stamp_ = ros::Time();
   if (localizer_) {
     localizer_->reset();
     applyStartupPose();
   }
+  // The updater schedules by ROS time, which just went back: without this,
+  // /diagnostics stays silent until time catches up.
+  diagnostics_.force_update();
 }
 
 void LocalizerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {

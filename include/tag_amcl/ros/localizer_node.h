@@ -5,13 +5,11 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
-#include <message_filters/subscriber.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -21,6 +19,7 @@
 
 #include "tag_amcl/filter/localizer.h"
 #include "tag_amcl/ros/localizer_node_params.h"
+#include "tag_amcl/ros/scan_queue.h"
 
 namespace tag_amcl {
 
@@ -34,8 +33,10 @@ class LocalizerNode {
   void installMap(std::shared_ptr<const OccupancyMap> map);
   void mapReceived(const nav_msgs::OccupancyGridConstPtr& msg);
   void scanReceived(const sensor_msgs::LaserScanConstPtr& msg);
-  void scanDropped(const sensor_msgs::LaserScanConstPtr& msg,
-                   tf2_ros::filter_failure_reasons::FilterFailureReason reason);
+  void processPendingScans();
+  void processScan(const sensor_msgs::LaserScanConstPtr& msg);
+  void scanDropped(const sensor_msgs::LaserScanConstPtr& msg, const std::string& why);
+  void pollPendingScans(const ros::SteadyTimerEvent&);
   void initialPoseReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg);
   bool globalLocalizationService(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool noMotionUpdateService(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
@@ -58,9 +59,9 @@ class LocalizerNode {
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  std::unique_ptr<message_filters::Subscriber<sensor_msgs::LaserScan>> scan_subscriber_;
-  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
-  ros::Subscriber initial_pose_subscriber_, map_subscriber_;
+  std::unique_ptr<ScanQueue> scan_queue_;
+  ros::SteadyTimer scan_poll_timer_;  // runs only while scans wait for tf
+  ros::Subscriber scan_subscriber_, initial_pose_subscriber_, map_subscriber_;
   ros::Publisher pose_publisher_, particle_publisher_, status_publisher_;
   ros::Publisher map_publisher_, map_metadata_publisher_;
   ros::ServiceServer global_localization_server_, nomotion_server_;
@@ -71,6 +72,7 @@ class LocalizerNode {
   ros::Time last_scan_stamp_;
   ros::Time last_clock_;
   ros::WallTime last_particle_publish_;
+  ros::WallTime last_time_jump_;
   ros::Time last_scan_received_;
   bool map_received_ = false;
   LocalizationState last_state_ = LocalizationState::kUninitialized;

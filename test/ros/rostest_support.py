@@ -1,0 +1,575 @@
+"""Shared pieces of tag_amcl's rostests (imported by the *_test.py test nodes).
+
+- where the package sources and the shared test data are;
+- a small known world (a room with obstacles) rasterised into a map_server
+  map (PGM + YAML) at test time, and exact laser ranges in it;
+- a simulated robot publishing /clock, tf (odom -> base_link, base_link ->
+  laser) and scans, whose truth is known at every stamp;
+- tag_amcl_node started as a subprocess (own parameters, stdout and stderr
+  captured, stopped by its PID);
+- collectors for topics and /rosout with bounded, condition-based waits.
+
+All waits use wall time: with use_sim_time the ROS clock is ours and can go
+backwards, so rospy.sleep / rospy timers are not used.
+"""
+
+import math
+import os
+import re
+import signal
+import subprocess
+import tempfile
+import threading
+import time
+
+import numpy as np
+import rospkg
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PoseWithCovarianceStamped, TransformStamped
+from rosgraph_msgs.msg import Clock, Log
+from sensor_msgs.msg import LaserScan
+from tf2_msgs.msg import TFMessage
+
+PACKAGE = "tag_amcl"
+
+
+# std_srvs/Empty. Debian ships its Python module separately (python3-std-srvs)
+# and the project's dependency list does not install it: fall back to an
+# equivalent class (same type and md5: an empty service).
+try:
+    from std_srvs.srv import Empty  # noqa: F401
+except ImportError:
+    import genpy
+
+    class _EmptyMessage(genpy.Message):
+        _md5sum = "d41d8cd98f00b204e9800998ecf8427e"
+        _has_header = False
+        _full_text = ""
+        __slots__ = []
+        _slot_types = []
+
+        def serialize(self, buff):
+            pass
+
+        def deserialize(self, str):  # noqa: A002 (genpy's signature)
+            return self
+
+        def serialize_numpy(self, buff, numpy):
+            pass
+
+        def deserialize_numpy(self, str, numpy):  # noqa: A002
+            return self
+
+    class EmptyRequest(_EmptyMessage):
+        _type = "std_srvs/EmptyRequest"
+
+    class EmptyResponse(_EmptyMessage):
+        _type = "std_srvs/EmptyResponse"
+
+    class Empty(object):
+        _type = "std_srvs/Empty"
+        _md5sum = "d41d8cd98f00b204e9800998ecf8427e"
+        _request_class = EmptyRequest
+        _response_class = EmptyResponse
+
+
+# --- paths ---------------------------------------------------------------------
+
+def package_source_dir():
+    """The package's real source directory (the workspace links to it)."""
+    return os.path.realpath(rospkg.RosPack().get_path(PACKAGE))
+
+
+def shared_data_dir():
+    """../shared/data next to the project (where CI keeps the real logs)."""
+    return os.path.realpath(os.path.join(package_source_dir(), "..", "shared", "data"))
+
+
+def node_executable(name="tag_amcl_node"):
+    import roslib.packages
+    paths = roslib.packages.find_node(PACKAGE, name)
+    if not paths:
+        raise RuntimeError("%s is not built (catkin_make in the workspace)" % name)
+    return paths[0]
+
+
+# --- waiting -----------------------------------------------------------------------
+
+def wait_until(condition, timeout, period=0.005):
+    """Polls condition() until it is truthy or `timeout` wall seconds passed; returns its value."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = condition()
+        if value or time.monotonic() >= deadline or rospy.is_shutdown():
+            return value
+        time.sleep(period)
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def angle_diff(a, b):
+    return math.atan2(math.sin(a - b), math.cos(a - b))
+
+
+def compose(a, b):
+    """a * b for planar poses (x, y, yaw)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2])
+
+
+def inverse(a):
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
+
+
+def stamp_key(stamp):
+    return stamp.secs * 1000000000 + stamp.nsecs
+
+
+# --- collectors ----------------------------------------------------------------------
+
+class TopicLog:
+    """Every message of a topic, with a condition to wait on."""
+
+    def __init__(self, topic, msg_type, queue_size=1000):
+        self.messages = []
+        self.condition = threading.Condition()
+        self.subscriber = rospy.Subscriber(topic, msg_type, self._received, queue_size=queue_size)
+
+    def _received(self, msg):
+        with self.condition:
+            self.messages.append(msg)
+            self.condition.notify_all()
+
+    def count(self):
+        with self.condition:
+            return len(self.messages)
+
+    def last(self):
+        with self.condition:
+            return self.messages[-1] if self.messages else None
+
+    def since(self, index):
+        with self.condition:
+            return list(self.messages[index:])
+
+    def wait_for(self, predicate=lambda m: True, timeout=10.0, start=0):
+        """The first message from index `start` on that satisfies predicate, or None."""
+        deadline = time.monotonic() + timeout
+        with self.condition:
+            index = start
+            while True:
+                while index < len(self.messages):
+                    if predicate(self.messages[index]):
+                        return self.messages[index]
+                    index += 1
+                remaining = deadline - time.monotonic()
+                if remaining <= 0 or rospy.is_shutdown():
+                    return None
+                self.condition.wait(min(remaining, 0.1))
+
+
+class RosoutLog(TopicLog):
+    """/rosout of every node; helpers to find a node's warnings by text."""
+
+    def __init__(self):
+        super().__init__("/rosout", Log, queue_size=10000)
+
+    def find(self, pattern, node=None, min_level=Log.WARN, start=0, timeout=10.0):
+        regex = re.compile(pattern)
+
+        def matches(m):
+            return (m.level >= min_level and (node is None or m.name == node)
+                    and regex.search(m.msg) is not None)
+
+        return self.wait_for(matches, timeout=timeout, start=start)
+
+    def all_from(self, node, min_level=Log.WARN, start=0):
+        return [m for m in self.since(start) if m.name == node and m.level >= min_level]
+
+
+class TfWatch:
+    """Raw /tf messages: every transform of a parent -> child pair as it was published."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.transforms = {}  # (parent, child) -> list of TransformStamped
+        self.subscriber = rospy.Subscriber("/tf", TFMessage, self._received, queue_size=1000)
+
+    def _received(self, msg):
+        with self.lock:
+            for t in msg.transforms:
+                key = (t.header.frame_id.lstrip("/"), t.child_frame_id.lstrip("/"))
+                self.transforms.setdefault(key, []).append(t)
+
+    def count(self, parent, child):
+        with self.lock:
+            return len(self.transforms.get((parent, child), []))
+
+    def stamps(self, parent, child):
+        with self.lock:
+            return {stamp_key(t.header.stamp) for t in self.transforms.get((parent, child), [])}
+
+    def last(self, parent, child):
+        with self.lock:
+            values = self.transforms.get((parent, child), [])
+            return values[-1] if values else None
+
+
+# --- the world -------------------------------------------------------------------------
+
+class BoxWorld:
+    """A 10 m x 7 m room with a box, a wall stub and a pillar (no symmetry).
+
+    Walls are line segments: ranges are exact ray/segment intersections and
+    the map marks every cell whose centre lies within `wall_halfwidth` of a
+    segment as occupied, so the map is what the laser sees.
+    """
+
+    RESOLUTION = 0.05
+    ORIGIN = (-1.0, -1.0)
+    SIZE = (12.0, 9.0)  # m
+
+    def __init__(self):
+        segments = []
+
+        def rectangle(x0, y0, x1, y1):
+            segments.extend([((x0, y0), (x1, y0)), ((x1, y0), (x1, y1)),
+                             ((x1, y1), (x0, y1)), ((x0, y1), (x0, y0))])
+
+        rectangle(0.0, 0.0, 10.0, 7.0)   # the room
+        rectangle(2.0, 4.6, 3.5, 5.6)    # a box
+        rectangle(7.5, 5.0, 8.0, 5.5)    # a pillar
+        segments.append(((6.5, 0.0), (6.5, 2.6)))  # a wall stub
+        segments.append(((0.0, 2.0), (1.2, 2.0)))  # a shelf along the left wall
+        self.segments = np.array(segments, dtype=float)  # (S, 2, 2)
+        self.solid = [(2.0, 4.6, 3.5, 5.6), (7.5, 5.0, 8.0, 5.5)]
+        self.inside = (0.0, 0.0, 10.0, 7.0)
+
+    # Map ------------------------------------------------------------------------
+    def grid(self, wall_halfwidth=0.05):
+        """uint8 image rows top-down as map_server reads it: 0 occupied, 254 free, 205 unknown."""
+        res = self.RESOLUTION
+        width, height = int(round(self.SIZE[0] / res)), int(round(self.SIZE[1] / res))
+        xs = self.ORIGIN[0] + (np.arange(width) + 0.5) * res
+        ys = self.ORIGIN[1] + (np.arange(height) + 0.5) * res
+        gx, gy = np.meshgrid(xs, ys)  # row j = y index from the bottom
+        distance = np.full(gx.shape, np.inf)
+        for (ax, ay), (bx, by) in self.segments:
+            dx, dy = bx - ax, by - ay
+            t = np.clip(((gx - ax) * dx + (gy - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0)
+            distance = np.minimum(distance, np.hypot(gx - (ax + t * dx), gy - (ay + t * dy)))
+        x0, y0, x1, y1 = self.inside
+        inside = (gx > x0) & (gx < x1) & (gy > y0) & (gy < y1)
+        image = np.full(gx.shape, 205, dtype=np.uint8)
+        image[inside] = 254
+        for bx0, by0, bx1, by1 in self.solid:
+            image[(gx >= bx0) & (gx <= bx1) & (gy >= by0) & (gy <= by1)] = 0
+        image[distance <= wall_halfwidth] = 0
+        return image[::-1, :]  # PGM rows go top-down
+
+    def write_map(self, directory, name="box_world"):
+        """Writes NAME.pgm + NAME.yaml (map_server format); returns the YAML path."""
+        image = self.grid()
+        pgm = os.path.join(directory, name + ".pgm")
+        with open(pgm, "wb") as f:
+            f.write(b"P5\n%d %d\n255\n" % (image.shape[1], image.shape[0]))
+            f.write(image.tobytes())
+        yaml_path = os.path.join(directory, name + ".yaml")
+        with open(yaml_path, "w") as f:
+            f.write("image: %s.pgm\nresolution: %.3f\norigin: [%.3f, %.3f, 0.0]\n"
+                    "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+                    % (name, self.RESOLUTION, self.ORIGIN[0], self.ORIGIN[1]))
+        return yaml_path
+
+    def free_mask(self):
+        """Boolean grid (row j from the bottom) of the free cells, as the node should read them."""
+        return self.grid()[::-1, :] == 254
+
+    # Laser ----------------------------------------------------------------------
+    def ranges(self, pose, angles, max_range):
+        """Exact ranges from `pose` (laser frame in the world) along `angles`."""
+        px, py, pyaw = pose
+        directions = np.stack([np.cos(pyaw + angles), np.sin(pyaw + angles)], axis=1)  # (B, 2)
+        a = self.segments[:, 0, :]  # (S, 2)
+        e = self.segments[:, 1, :] - a
+        # Solve p + r d = a + u e for r, u.
+        denom = directions[:, None, 0] * e[None, :, 1] - directions[:, None, 1] * e[None, :, 0]
+        wx, wy = a[None, :, 0] - px, a[None, :, 1] - py
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = (wx * e[None, :, 1] - wy * e[None, :, 0]) / denom
+            u = (wx * directions[:, None, 1] - wy * directions[:, None, 0]) / denom
+        valid = (np.abs(denom) > 1e-12) & (r > 1e-6) & (u >= 0.0) & (u <= 1.0)
+        r = np.where(valid, r, np.inf)
+        best = r.min(axis=1)
+        return np.where(best <= max_range, best, np.inf)
+
+
+# --- the simulated robot -------------------------------------------------------------------
+
+class SimRobot:
+    """A robot driving a circle in BoxWorld, with perfect odometry.
+
+    A thread advances simulated time by `dt` per step at `speed` x real
+    time, publishing /clock (when `publish_clock`), odom -> base_link every
+    step and a scan every `scan_every` steps. The truth is a function of the
+    motion time tau (advanced only while `moving`), so restart() replays the
+    same trajectory from the start like a looping bag. map -> odom of the
+    truth is the start pose (odometry starts at zero).
+
+    Test hooks (under `lock`, see set()): moving, speed, scan_every,
+    publish_odom, tf_after_scan, scan_frame, scan_filter (a function
+    ranges -> ranges, e.g. NaNs), scan_empty.
+    """
+
+    CENTER = (4.6, 3.1)
+    RADIUS = 1.2
+    LASER_IN_BASE = (0.1, 0.0, 0.0)
+    START_TIME = 1000.0
+
+    def __init__(self, world, speed=2.0, dt=0.05, scan_every=2, publish_clock=True,
+                 linear_speed=0.3, beams=181, max_range=20.0):
+        self.world = world
+        self.speed = speed
+        self.dt = dt
+        self.scan_every = scan_every
+        self.publish_clock = publish_clock
+        self.linear_speed = linear_speed
+        self.max_range = max_range
+        self.angles = np.linspace(-math.pi / 2, math.pi / 2, beams)
+        self.lock = threading.RLock()
+        self.moving = False
+        self.publish_odom = True
+        self.scan_frame = "laser"
+        self.scan_filter = None
+        self.scan_empty = False
+        self.tf_after_scan = False  # publish each step's odometry right after its scan
+        self.scan_stamps = []  # every scan published, in order
+        self.time = self.START_TIME
+        self.tau = 0.0
+        self.step_count = 0
+        self.scans_published = 0
+        self.truth_by_stamp = {}  # stamp key -> base_link in map
+        self.odom_by_stamp = {}
+        self.stop_event = threading.Event()
+        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=100)
+        self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=100)
+        self.static_broadcaster = tf2_ros.StaticTransformBroadcaster()
+        self.thread = threading.Thread(target=self._run, name="sim_robot", daemon=True)
+
+    # Truth ------------------------------------------------------------------------
+    def pose_at_tau(self, tau):
+        """base_link in map: counter-clockwise on the circle, heading along it."""
+        w = self.linear_speed / self.RADIUS
+        phase = -math.pi / 2 + w * tau  # start at the bottom of the circle, heading +x
+        cx, cy = self.CENTER
+        return (cx + self.RADIUS * math.cos(phase), cy + self.RADIUS * math.sin(phase),
+                phase + math.pi / 2)
+
+    @property
+    def start_pose(self):
+        return self.pose_at_tau(0.0)
+
+    def odom_of(self, pose):
+        return compose(inverse(self.start_pose), pose)
+
+    def truth_at(self, stamp):
+        with self.lock:
+            return self.truth_by_stamp.get(stamp_key(stamp))
+
+    def now(self):
+        with self.lock:
+            return rospy.Time.from_sec(self.time)
+
+    # Control ----------------------------------------------------------------------
+    def start(self):
+        t = TransformStamped()
+        t.header.stamp = rospy.Time.from_sec(self.START_TIME)
+        t.header.frame_id = "base_link"
+        t.child_frame_id = "laser"
+        t.transform.translation.x, t.transform.translation.y = self.LASER_IN_BASE[:2]
+        t.transform.rotation.w = 1.0
+        self.static_broadcaster.sendTransform(t)
+        self.thread.start()
+
+    def stop(self):
+        self.stop_event.set()
+        if self.thread.is_alive():
+            self.thread.join(5.0)
+
+    def set(self, **kwargs):
+        with self.lock:
+            for key, value in kwargs.items():
+                if not hasattr(self, key):
+                    raise AttributeError(key)
+                setattr(self, key, value)
+
+    def restart(self, time_sec=None):
+        """Time (default: the start) and the robot back to the start, as a bag loop does."""
+        with self.lock:
+            self.time = self.START_TIME if time_sec is None else time_sec
+            self.tau = 0.0
+            self.step_count = 0
+
+    def wait_sim(self, seconds, timeout=None):
+        """Waits until `seconds` of simulated time passed (bounded by wall time)."""
+        with self.lock:
+            target = self.time + seconds
+        limit = timeout if timeout is not None else 5.0 + 3.0 * seconds / self.speed
+        return wait_until(lambda: self.time >= target, limit)
+
+    def wait_scans(self, n, timeout=None):
+        with self.lock:
+            target = self.scans_published + n
+        limit = timeout if timeout is not None else 5.0 + 3.0 * n * self.scan_every * self.dt / self.speed
+        return wait_until(lambda: self.scans_published >= target, limit)
+
+    # Thread -------------------------------------------------------------------------
+    def _run(self):
+        next_wall = time.monotonic()
+        while not self.stop_event.is_set() and not rospy.is_shutdown():
+            with self.lock:
+                self._step()
+            next_wall += self.dt / self.speed
+            delay = next_wall - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+            else:
+                next_wall = time.monotonic()
+
+    def _step(self):
+        self.time += self.dt
+        if self.moving:
+            self.tau += self.dt
+        self.step_count += 1
+        stamp = rospy.Time.from_sec(self.time)
+        if self.publish_clock:
+            self.clock_pub.publish(Clock(clock=stamp))
+        pose = self.pose_at_tau(self.tau)
+        odom = self.odom_of(pose)
+        key = stamp_key(stamp)
+        self.truth_by_stamp[key] = pose
+        self.odom_by_stamp[key] = odom
+        scan = self._scan(stamp, pose) if self.step_count % self.scan_every == 0 else None
+        if scan is not None and self.tf_after_scan:
+            self._publish_scan(scan)
+        if self.publish_odom:
+            t = TransformStamped()
+            t.header.stamp = stamp
+            t.header.frame_id = "odom"
+            t.child_frame_id = "base_link"
+            t.transform.translation.x, t.transform.translation.y = odom[0], odom[1]
+            t.transform.rotation.z = math.sin(odom[2] / 2.0)
+            t.transform.rotation.w = math.cos(odom[2] / 2.0)
+            self.tf_pub.publish(TFMessage(transforms=[t]))
+        if scan is not None and not self.tf_after_scan:
+            self._publish_scan(scan)
+
+    def _publish_scan(self, scan):
+        self.scan_pub.publish(scan)
+        self.scan_stamps.append(scan.header.stamp)
+        self.scans_published += 1
+
+    def _scan(self, stamp, pose):
+        laser = compose(pose, self.LASER_IN_BASE)
+        msg = LaserScan()
+        msg.header.stamp = stamp
+        msg.header.frame_id = self.scan_frame
+        msg.angle_min = float(self.angles[0])
+        msg.angle_max = float(self.angles[-1])
+        msg.angle_increment = float(self.angles[1] - self.angles[0])
+        msg.range_min = 0.1
+        msg.range_max = self.max_range
+        if self.scan_empty:
+            msg.ranges = []
+            return msg
+        ranges = self.world.ranges(laser, self.angles, self.max_range)
+        if self.scan_filter is not None:
+            ranges = self.scan_filter(ranges)
+        msg.ranges = [float(r) for r in ranges]
+        return msg
+
+
+def initial_pose_msg(pose, frame="map", stamp=None, variances=(0.25, 0.25, 0.07)):
+    msg = PoseWithCovarianceStamped()
+    msg.header.frame_id = frame
+    msg.header.stamp = stamp if stamp is not None else rospy.Time(0)
+    msg.pose.pose.position.x, msg.pose.pose.position.y = pose[0], pose[1]
+    msg.pose.pose.orientation.z = math.sin(pose[2] / 2.0)
+    msg.pose.pose.orientation.w = math.cos(pose[2] / 2.0)
+    msg.pose.covariance[0], msg.pose.covariance[7], msg.pose.covariance[35] = variances
+    return msg
+
+
+# --- the node under test ---------------------------------------------------------------------
+
+class NodeProcess:
+    """tag_amcl_node (or any command) as a child process with its output in files."""
+
+    def __init__(self, name, params=None, args=(), executable=None, log_dir=None):
+        self.name = name
+        self.log_dir = log_dir or tempfile.mkdtemp(prefix="tag_amcl_%s_" % name)
+        if params is not None:
+            if rospy.has_param("/" + name):
+                rospy.delete_param("/" + name)
+            rospy.set_param("/" + name, params)
+        command = [executable or node_executable(), "__name:=" + name] + list(args)
+        self.stdout_path = os.path.join(self.log_dir, name + ".stdout")
+        self.stderr_path = os.path.join(self.log_dir, name + ".stderr")
+        self._stdout = open(self.stdout_path, "w")
+        self._stderr = open(self.stderr_path, "w")
+        self.process = subprocess.Popen(command, stdout=self._stdout, stderr=self._stderr,
+                                        stdin=subprocess.DEVNULL)
+        self.pid = self.process.pid
+
+    def alive(self):
+        return self.process.poll() is None
+
+    def wait(self, timeout):
+        try:
+            return self.process.wait(timeout)
+        except subprocess.TimeoutExpired:
+            return None
+
+    def stop(self, timeout=10.0):
+        if self.alive():
+            self.process.send_signal(signal.SIGINT)
+            if self.wait(timeout) is None:
+                self.process.terminate()
+                if self.wait(5.0) is None:
+                    self.process.kill()
+                    self.process.wait()
+        self._stdout.close()
+        self._stderr.close()
+        return self.process.returncode
+
+    def stderr(self):
+        if not self._stderr.closed:
+            self._stderr.flush()
+        with open(self.stderr_path) as f:
+            return f.read()
+
+    def stdout(self):
+        if not self._stdout.closed:
+            self._stdout.flush()
+        with open(self.stdout_path) as f:
+            return f.read()
+
+
+def wait_for_subscriber(node_name, topic, timeout=20.0):
+    """True once `node_name` is registered as a subscriber of `topic` with the master."""
+    import rosgraph
+    master = rosgraph.Master(rospy.get_name())
+
+    def subscribed():
+        try:
+            _, subscribers, _ = master.getSystemState()
+        except Exception:
+            return False
+        return any(t == topic and ("/" + node_name.lstrip("/")) in nodes for t, nodes in subscribers)
+
+    return wait_until(subscribed, timeout, period=0.05)
