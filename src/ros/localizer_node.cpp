@@ -83,9 +83,10 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
 
   ScanQueue::Params queue_params;
   queue_params.target_frame = params_.odom_frame_id;
+  queue_params.timeout = params_.scan_tf_timeout;
   scan_queue_ = std::make_unique<ScanQueue>(queue_params);
   scan_subscriber_ = nh_.subscribe(kScanTopic, 100, &LocalizerNode::scanReceived, this);
-  scan_poll_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.005), &LocalizerNode::pollPendingScans,
+  scan_poll_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.01), &LocalizerNode::pollPendingScans,
                                            this, /*oneshot=*/false, /*autostart=*/false);
 
   initial_pose_subscriber_ =
@@ -192,13 +193,10 @@ void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
     return;
   }
   const ros::Time now = ros::Time::now();
-  if (msg->header.stamp > now + ros::Duration(1.0)) {
-    // Ahead of the clock: either left over from before time jumped back
-    // (expected for a moment after the reset) or a clock out of sync.
-    if ((ros::WallTime::now() - last_time_jump_).toSec() > 5.0) {
-      ROS_WARN_THROTTLE(5.0, "tag_amcl: dropped a scan stamped %.3f, %.1f s ahead of the clock",
-                        msg->header.stamp.toSec(), (msg->header.stamp - now).toSec());
-    }
+  // Right after time jumped back, scans still in flight from the old
+  // timeline are stamped ahead of the clock: they belong to no odometry.
+  if (msg->header.stamp > now + ros::Duration(1.0) &&
+      (ros::WallTime::now() - last_time_jump_).toSec() < 5.0) {
     return;
   }
   scan_queue_->push(msg, now);

@@ -55,6 +55,7 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   r->get("beam_skip_error_threshold", &l.laser.beam_skip_error_threshold);
   r->get("laser_angle_increment_override", &p.laser_angle_increment_override);
   r->get("odom_time_offset", &p.odom_time_offset);
+  r->get("scan_tf_timeout", &p.scan_tf_timeout);
 
   // Ours.
   int seed = 0;
@@ -110,6 +111,9 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   }
   if (!(std::fabs(p.odom_time_offset) <= 1.0)) {
     errors->push_back("odom_time_offset (" + std::to_string(p.odom_time_offset) + ") must be within [-1, 1] s");
+  }
+  if (!(p.scan_tf_timeout > 0.0)) {
+    errors->push_back("scan_tf_timeout (" + std::to_string(p.scan_tf_timeout) + ") must be > 0 s");
   }
   for (auto& e : ValidateLocalizerParams(l)) errors->push_back(e);
   return p;

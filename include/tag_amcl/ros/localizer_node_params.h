@@ -35,6 +35,9 @@ struct LocalizerNodeParams {
   // Odometry is looked up at scan stamp + this offset (s). For drivers whose
   // odometry stamps lag or lead the laser's (ACES log: -0.08 s). 0: as amcl.
   double odom_time_offset = 0.0;
+  // How long a scan may wait for its odometry tf before it is dropped (s, ROS
+  // time). Logged bags deliver tf late: up to 3 s in the Intel log.
+  double scan_tf_timeout = 5.0;
   double diagnostics_sigma_xy_warn = 0.5;  // m, /diagnostics warns above this spread
 };
 
