@@ -9,6 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include "tag_amcl/common/yaml_file.h"
+
 namespace tag_amcl {
 namespace {
 
@@ -37,15 +39,9 @@ double ReadNumber(const YAML::Node& root, const std::string& key, const std::str
 }  // namespace
 
 MapMetadata LoadMapMetadata(const std::string& yaml_path) {
-  std::ifstream probe(yaml_path);
-  if (!probe) Fail(yaml_path, "file does not exist or cannot be read");
   YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::Exception& e) {
-    Fail(yaml_path, std::string("is not valid YAML: ") + e.what());
-  }
-  if (!root.IsMap()) Fail(yaml_path, "top level must be a mapping of fields");
+  std::string why;
+  if (!ReadYamlMapping(yaml_path, &root, &why)) Fail(yaml_path, why);
 
   MapMetadata meta;
   if (!root["image"]) Fail(yaml_path, "missing field 'image'");

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tag_amcl/common/yaml_file.h"
+
 namespace tag_amcl {
 namespace {
 
@@ -67,15 +69,9 @@ std::vector<std::string> ValidateCameraCalibration(const CameraCalibration& c) {
 }
 
 CameraCalibration LoadCameraCalibration(const std::string& yaml_path) {
-  std::ifstream probe(yaml_path);
-  if (!probe) Fail(yaml_path, "file does not exist or cannot be read");
   YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::Exception& e) {
-    Fail(yaml_path, std::string("is not valid YAML: ") + e.what());
-  }
-  if (!root.IsMap()) Fail(yaml_path, "top level must be a mapping");
+  std::string why;
+  if (!ReadYamlMapping(yaml_path, &root, &why)) Fail(yaml_path, why);
   CameraCalibration c;
   try {
     if (!root["image_width"] || !root["image_height"]) Fail(yaml_path, "missing image_width / image_height");

@@ -8,15 +8,10 @@
 
 #include "tag_amcl/sim/fast_gaussian.h"
 #include "tag_amcl/sim/pose3.h"
+#include "tag_amcl/common/format_number.h"
 
 namespace tag_amcl {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 }  // namespace
 
@@ -32,14 +27,14 @@ std::vector<std::string> ValidateCameraRenderParams(const CameraRenderParams& p,
     errors.push_back(k + "edge_samples (" + std::to_string(p.scene.edge_samples) + ") must be in 1..16");
   }
   if (!(p.scene.edge_threshold >= 0.0f)) errors.push_back(k + "edge_threshold must be >= 0");
-  if (!(p.gain > 0.0)) errors.push_back(k + "gain (" + Num(p.gain) + ") must be > 0");
-  if (!(p.noise_sigma >= 0.0)) errors.push_back(k + "noise_sigma (" + Num(p.noise_sigma) + ") must be >= 0");
+  if (!(p.gain > 0.0)) errors.push_back(k + "gain (" + FormatNumber(p.gain) + ") must be > 0");
+  if (!(p.noise_sigma >= 0.0)) errors.push_back(k + "noise_sigma (" + FormatNumber(p.noise_sigma) + ") must be >= 0");
   if (!(p.tag_white >= 0.0f && p.tag_white <= 255.0f) || !(p.tag_black >= 0.0f && p.tag_black < p.tag_white)) {
-    errors.push_back(k + "tag_black (" + Num(p.tag_black) + ") must be >= 0 and below tag_white (" +
-                     Num(p.tag_white) + ") <= 255");
+    errors.push_back(k + "tag_black (" + FormatNumber(p.tag_black) + ") must be >= 0 and below tag_white (" +
+                     FormatNumber(p.tag_white) + ") <= 255");
   }
   if (!(p.motion_blur_exposure >= 0.0) || p.motion_blur_exposure > 0.5) {
-    errors.push_back(k + "motion_blur.exposure (" + Num(p.motion_blur_exposure) + ") must be in [0, 0.5] s");
+    errors.push_back(k + "motion_blur.exposure (" + FormatNumber(p.motion_blur_exposure) + ") must be in [0, 0.5] s");
   }
   if (p.motion_blur_samples < 1 || p.motion_blur_samples > 32) {
     errors.push_back(k + "motion_blur.samples (" + std::to_string(p.motion_blur_samples) + ") must be in 1..32");

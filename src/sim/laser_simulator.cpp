@@ -5,35 +5,30 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tag_amcl/common/format_number.h"
+
 namespace tag_amcl {
-namespace {
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-}  // namespace
 
 std::vector<std::string> ValidateLaserSimParams(const LaserSimParams& p) {
   std::vector<std::string> errors;
   const std::string k = "sensors.laser.";
-  if (!(p.rate > 0.0) || p.rate > 200.0) errors.push_back(k + "rate (" + Num(p.rate) + ") must be in (0, 200] Hz");
+  if (!(p.rate > 0.0) || p.rate > 200.0) errors.push_back(k + "rate (" + FormatNumber(p.rate) + ") must be in (0, 200] Hz");
   if (p.beams < 1 || p.beams > 100000) errors.push_back(k + "beams (" + std::to_string(p.beams) + ") must be in 1..100000");
-  if (!(p.angle_increment > 0.0)) errors.push_back(k + "angle_increment (" + Num(p.angle_increment) + ") must be > 0");
+  if (!(p.angle_increment > 0.0)) errors.push_back(k + "angle_increment (" + FormatNumber(p.angle_increment) + ") must be > 0");
   if ((p.beams - 1) * p.angle_increment > 2.0 * M_PI + 1e-9) {
     errors.push_back(k + "beams * angle_increment covers more than 360 degrees");
   }
-  if (!(p.range_min >= 0.0)) errors.push_back(k + "range_min (" + Num(p.range_min) + ") must be >= 0");
+  if (!(p.range_min >= 0.0)) errors.push_back(k + "range_min (" + FormatNumber(p.range_min) + ") must be >= 0");
   if (!(p.range_max > p.range_min)) {
-    errors.push_back(k + "range_max (" + Num(p.range_max) + ") must be > range_min (" + Num(p.range_min) + ")");
+    errors.push_back(k + "range_max (" + FormatNumber(p.range_max) + ") must be > range_min (" + FormatNumber(p.range_min) + ")");
   }
-  if (!(p.range_sigma >= 0.0)) errors.push_back(k + "range_sigma (" + Num(p.range_sigma) + ") must be >= 0");
-  if (!(p.range_resolution >= 0.0)) errors.push_back(k + "range_resolution (" + Num(p.range_resolution) + ") must be >= 0");
+  if (!(p.range_sigma >= 0.0)) errors.push_back(k + "range_sigma (" + FormatNumber(p.range_sigma) + ") must be >= 0");
+  if (!(p.range_resolution >= 0.0)) errors.push_back(k + "range_resolution (" + FormatNumber(p.range_resolution) + ") must be >= 0");
   if (!(p.clutter_probability >= 0.0 && p.clutter_probability <= 1.0)) {
-    errors.push_back(k + "clutter_probability (" + Num(p.clutter_probability) + ") must be in [0, 1]");
+    errors.push_back(k + "clutter_probability (" + FormatNumber(p.clutter_probability) + ") must be in [0, 1]");
   }
   if (!(p.dropout_probability >= 0.0 && p.dropout_probability <= 1.0)) {
-    errors.push_back(k + "dropout_probability (" + Num(p.dropout_probability) + ") must be in [0, 1]");
+    errors.push_back(k + "dropout_probability (" + FormatNumber(p.dropout_probability) + ") must be in [0, 1]");
   }
   if (p.no_return != "inf" && p.no_return != "max" && p.no_return != "nan") {
     errors.push_back(k + "no_return '" + p.no_return + "' must be inf, max or nan");

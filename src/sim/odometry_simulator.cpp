@@ -5,14 +5,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tag_amcl/common/format_number.h"
+
 namespace tag_amcl {
-namespace {
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-}  // namespace
 
 std::vector<std::string> ValidateOdometrySimParams(const OdometrySimParams& p) {
   std::vector<std::string> errors;
@@ -20,25 +15,25 @@ std::vector<std::string> ValidateOdometrySimParams(const OdometrySimParams& p) {
     errors.push_back("sensors.odometry.model '" + p.model + "' must be wheel, alpha or perfect");
   }
   if (!(p.rate > 0.0) || p.rate > 1000.0) {
-    errors.push_back("sensors.odometry.rate (" + Num(p.rate) + ") must be in (0, 1000] Hz");
+    errors.push_back("sensors.odometry.rate (" + FormatNumber(p.rate) + ") must be in (0, 1000] Hz");
   }
-  if (!(p.wheel_radius > 0.0)) errors.push_back("sensors.odometry.wheel_radius (" + Num(p.wheel_radius) + ") must be > 0");
-  if (!(p.wheel_distance > 0.0)) errors.push_back("sensors.odometry.wheel_distance (" + Num(p.wheel_distance) + ") must be > 0");
-  if (!(p.wheel_slip_variance >= 0.0)) errors.push_back("sensors.odometry.wheel_slip_variance (" + Num(p.wheel_slip_variance) + ") must be >= 0");
+  if (!(p.wheel_radius > 0.0)) errors.push_back("sensors.odometry.wheel_radius (" + FormatNumber(p.wheel_radius) + ") must be > 0");
+  if (!(p.wheel_distance > 0.0)) errors.push_back("sensors.odometry.wheel_distance (" + FormatNumber(p.wheel_distance) + ") must be > 0");
+  if (!(p.wheel_slip_variance >= 0.0)) errors.push_back("sensors.odometry.wheel_slip_variance (" + FormatNumber(p.wheel_slip_variance) + ") must be >= 0");
   for (int k = 0; k < 3; ++k) {
     if (!(p.wheel_scale[k] > 0.0)) {
       errors.push_back("sensors.odometry.wheel_scale[" + std::to_string(k) + "] (" +
-                       Num(p.wheel_scale[k]) + ") must be > 0");
+                       FormatNumber(p.wheel_scale[k]) + ") must be > 0");
     }
   }
   const double alphas[5] = {p.alpha1, p.alpha2, p.alpha3, p.alpha4, p.alpha5};
   for (int k = 0; k < 5; ++k) {
     if (!(alphas[k] >= 0.0)) {
-      errors.push_back("sensors.odometry.alpha" + std::to_string(k + 1) + " (" + Num(alphas[k]) + ") must be >= 0");
+      errors.push_back("sensors.odometry.alpha" + std::to_string(k + 1) + " (" + FormatNumber(alphas[k]) + ") must be >= 0");
     }
   }
-  if (!(p.translation_scale > 0.0)) errors.push_back("sensors.odometry.translation_scale (" + Num(p.translation_scale) + ") must be > 0");
-  if (!(p.rotation_scale > 0.0)) errors.push_back("sensors.odometry.rotation_scale (" + Num(p.rotation_scale) + ") must be > 0");
+  if (!(p.translation_scale > 0.0)) errors.push_back("sensors.odometry.translation_scale (" + FormatNumber(p.translation_scale) + ") must be > 0");
+  if (!(p.rotation_scale > 0.0)) errors.push_back("sensors.odometry.rotation_scale (" + FormatNumber(p.rotation_scale) + ") must be > 0");
   if (!std::isfinite(p.yaw_drift_rate)) errors.push_back("sensors.odometry.yaw_drift_rate must be finite");
   if (p.frame_id.empty() || p.child_frame_id.empty()) errors.push_back("sensors.odometry frame ids must not be empty");
   return errors;

@@ -7,14 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/yaml_file.h"
+
 namespace tag_amcl {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 [[noreturn]] void Fail(const std::string& file, const std::string& what) {
   throw std::runtime_error("omnicamera calibration " + file + ": " + what);
@@ -31,10 +28,10 @@ std::vector<std::string> ValidateOmniCameraCalibration(const OmniCameraCalibrati
   std::vector<std::string> errors;
   if (c.model != "unified") errors.push_back("model '" + c.model + "' must be unified");
   if (c.width <= 0 || c.height <= 0) errors.push_back("image_width x image_height must be positive");
-  if (!(c.xi >= 0.0 && c.xi <= 1.0)) errors.push_back("xi (" + Num(c.xi) + ") must be in [0, 1]");
+  if (!(c.xi >= 0.0 && c.xi <= 1.0)) errors.push_back("xi (" + FormatNumber(c.xi) + ") must be in [0, 1]");
   if (!(c.gamma_x > 0.0) || !(c.gamma_y > 0.0)) errors.push_back("gamma must be > 0");
   if (!(c.r_min >= 0.0) || !(c.r_max > c.r_min)) {
-    errors.push_back("annulus r_min (" + Num(c.r_min) + ") must be >= 0 and < r_max (" + Num(c.r_max) + ")");
+    errors.push_back("annulus r_min (" + FormatNumber(c.r_min) + ") must be >= 0 and < r_max (" + FormatNumber(c.r_max) + ")");
   }
   if (c.mirror_foci_distance > 0.0 || c.mirror_latus_rectum > 0.0 || c.camera_focal_length > 0.0) {
     const double d = c.mirror_foci_distance, lr = c.mirror_latus_rectum, f = c.camera_focal_length;
@@ -44,11 +41,11 @@ std::vector<std::string> ValidateOmniCameraCalibration(const OmniCameraCalibrati
       const double n = std::sqrt(d * d + lr * lr / 4.0);  // sqrt(d^2 + 4p^2) with 4p = lr
       const double xi = d / n, gamma = f * (lr / 2.0) / n;
       if (std::fabs(xi - c.xi) > 0.01 * xi) {
-        errors.push_back("xi (" + Num(c.xi) + ") disagrees with the mirror's " + Num(xi));
+        errors.push_back("xi (" + FormatNumber(c.xi) + ") disagrees with the mirror's " + FormatNumber(xi));
       }
       if (std::fabs(gamma - c.gamma_x) > 0.01 * gamma || std::fabs(gamma - c.gamma_y) > 0.01 * gamma) {
-        errors.push_back("gamma (" + Num(c.gamma_x) + ", " + Num(c.gamma_y) +
-                         ") disagrees with the mirror's " + Num(gamma));
+        errors.push_back("gamma (" + FormatNumber(c.gamma_x) + ", " + FormatNumber(c.gamma_y) +
+                         ") disagrees with the mirror's " + FormatNumber(gamma));
       }
     }
   }
@@ -56,15 +53,9 @@ std::vector<std::string> ValidateOmniCameraCalibration(const OmniCameraCalibrati
 }
 
 OmniCameraCalibration LoadOmniCameraCalibration(const std::string& yaml_path) {
-  std::ifstream probe(yaml_path);
-  if (!probe) Fail(yaml_path, "file does not exist or cannot be read");
   YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::Exception& e) {
-    Fail(yaml_path, std::string("is not valid YAML: ") + e.what());
-  }
-  if (!root.IsMap()) Fail(yaml_path, "top level must be a mapping");
+  std::string why;
+  if (!ReadYamlMapping(yaml_path, &root, &why)) Fail(yaml_path, why);
   OmniCameraCalibration c;
   auto num = [&](const YAML::Node& n, const std::string& key, double* out, bool required) {
     if (!n[key]) {

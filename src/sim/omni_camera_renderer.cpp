@@ -6,15 +6,10 @@
 #include <stdexcept>
 
 #include "tag_amcl/sim/fast_gaussian.h"
+#include "tag_amcl/common/format_number.h"
 
 namespace tag_amcl {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 }  // namespace
 
@@ -27,8 +22,8 @@ std::vector<std::string> ValidateOmniCameraRenderParams(const OmniCameraRenderPa
   if (p.scene.edge_samples < 1 || p.scene.edge_samples > 16) {
     errors.push_back(k + "edge_samples (" + std::to_string(p.scene.edge_samples) + ") must be in 1..16");
   }
-  if (!(p.gain > 0.0)) errors.push_back(k + "gain (" + Num(p.gain) + ") must be > 0");
-  if (!(p.noise_sigma >= 0.0)) errors.push_back(k + "noise_sigma (" + Num(p.noise_sigma) + ") must be >= 0");
+  if (!(p.gain > 0.0)) errors.push_back(k + "gain (" + FormatNumber(p.gain) + ") must be > 0");
+  if (!(p.noise_sigma >= 0.0)) errors.push_back(k + "noise_sigma (" + FormatNumber(p.noise_sigma) + ") must be >= 0");
   return errors;
 }
 

@@ -3,15 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-namespace tag_amcl {
-namespace {
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-}  // namespace
+#include "tag_amcl/common/format_number.h"
 
+namespace tag_amcl {
 RobotPath Scenario::makePath() const {
   if (path_is_velocity_script) return RobotPath::FromVelocityCommands(velocity_start, velocity_commands);
   return RobotPath::FromWaypoints(waypoints);
@@ -23,7 +17,7 @@ std::vector<std::string> ValidateScenario(const Scenario& s) {
     errors.insert(errors.end(), more.begin(), more.end());
   };
   if (!std::isfinite(s.start_time) || s.start_time <= 0.0) {
-    errors.push_back("start_time (" + Num(s.start_time) + ") must be > 0 (ROS time 0 means 'no time')");
+    errors.push_back("start_time (" + FormatNumber(s.start_time) + ") must be > 0 (ROS time 0 means 'no time')");
   }
   if (!std::isfinite(s.duration)) errors.push_back("duration must be a number");
   append(ValidateWorldParams(s.world));
@@ -34,22 +28,22 @@ std::vector<std::string> ValidateScenario(const Scenario& s) {
   }
   for (size_t k = 0; k < s.kidnaps.size(); ++k) {
     const KidnapEvent& e = s.kidnaps[k];
-    if (!(e.t > 0.0)) errors.push_back("events: kidnap at t = " + Num(e.t) + " must be after the start (t > 0)");
+    if (!(e.t > 0.0)) errors.push_back("events: kidnap at t = " + FormatNumber(e.t) + " must be after the start (t > 0)");
   }
   for (const DropoutEvent& d : s.dropouts) {
     if (d.sensor != "laser" && d.sensor != "camera" && d.sensor != "omnicam" && d.sensor != "odometry") {
       errors.push_back("events: dropout sensor '" + d.sensor + "' must be laser, camera, omnicam or odometry");
     }
     if (!(d.end > d.start)) {
-      errors.push_back("events: dropout of " + d.sensor + " needs start (" + Num(d.start) + ") < end (" +
-                       Num(d.end) + ")");
+      errors.push_back("events: dropout of " + d.sensor + " needs start (" + FormatNumber(d.start) + ") < end (" +
+                       FormatNumber(d.end) + ")");
     }
   }
   if (s.laser_enabled) append(ValidateLaserSimParams(s.laser));
   append(ValidateOdometrySimParams(s.odometry));
   if (s.camera.enabled) {
     if (!(s.camera.rate > 0.0) || s.camera.rate > 120.0) {
-      errors.push_back("sensors.camera.rate (" + Num(s.camera.rate) + ") must be in (0, 120] Hz");
+      errors.push_back("sensors.camera.rate (" + FormatNumber(s.camera.rate) + ") must be in (0, 120] Hz");
     }
     if (!s.camera.camera_in_base.isFinite()) errors.push_back("sensors.camera.mount must be finite numbers");
     for (const std::string& e : ValidateCameraCalibration(s.camera.calibration)) {
@@ -62,7 +56,7 @@ std::vector<std::string> ValidateScenario(const Scenario& s) {
   }
   if (s.omnicam.enabled) {
     if (!(s.omnicam.rate > 0.0) || s.omnicam.rate > 120.0) {
-      errors.push_back("sensors.omnicam.rate (" + Num(s.omnicam.rate) + ") must be in (0, 120] Hz");
+      errors.push_back("sensors.omnicam.rate (" + FormatNumber(s.omnicam.rate) + ") must be in (0, 120] Hz");
     }
     if (!s.omnicam.omnicam_in_base.isFinite()) errors.push_back("sensors.omnicam.mount must be finite numbers");
     for (const std::string& e : ValidateOmniCameraCalibration(s.omnicam.calibration)) {
@@ -70,12 +64,12 @@ std::vector<std::string> ValidateScenario(const Scenario& s) {
     }
     append(ValidateOmniCameraRenderParams(s.omnicam.render));
     if (s.omnicam.omnicam_in_base.z >= s.world.wall_height) {
-      errors.push_back("sensors.omnicam.mount z (" + Num(s.omnicam.omnicam_in_base.z) +
+      errors.push_back("sensors.omnicam.mount z (" + FormatNumber(s.omnicam.omnicam_in_base.z) +
                        ") must be below world.wall_height");
     }
   }
   if (s.camera.enabled && s.camera.camera_in_base.z >= s.world.wall_height) {
-    errors.push_back("sensors.camera.mount z (" + Num(s.camera.camera_in_base.z) + ") must be below world.wall_height");
+    errors.push_back("sensors.camera.mount z (" + FormatNumber(s.camera.camera_in_base.z) + ") must be below world.wall_height");
   }
   if (!std::isfinite(s.ground_truth.rate)) errors.push_back("sensors.ground_truth.rate must be a number");
   if (s.ground_truth.rate <= 0.0 && !s.laser_enabled) {

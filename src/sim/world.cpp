@@ -5,15 +5,10 @@
 #include <stdexcept>
 
 #include "tag_amcl/sim/tag_family.h"
+#include "tag_amcl/common/format_number.h"
 
 namespace tag_amcl {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 bool ValidColor(const Rgb& c) {
   for (int k = 0; k < 3; ++k) {
@@ -43,7 +38,7 @@ std::array<Eigen::Vector3d, 4> WorldTag::cornersInMap() const {
 std::vector<std::string> ValidateWorldParams(const WorldParams& p) {
   std::vector<std::string> errors;
   auto positive = [&](const std::string& key, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) errors.push_back(key + " (" + Num(v) + ") must be > 0");
+    if (!(v > 0.0) || !std::isfinite(v)) errors.push_back(key + " (" + FormatNumber(v) + ") must be > 0");
   };
   if (p.map_yaml.empty()) errors.push_back("world.map is missing (a map_server YAML file)");
   positive("world.wall_height", p.wall_height);
@@ -52,8 +47,8 @@ std::vector<std::string> ValidateWorldParams(const WorldParams& p) {
   if (!ValidColor(p.ceiling_color)) errors.push_back("world.ceiling_color must be three numbers in 0..255");
   const LightingParams& l = p.lighting;
   if (!(l.ambient >= 0.0) || !(l.diffuse >= 0.0) || l.ambient + l.diffuse > 1.5) {
-    errors.push_back("world.lighting.ambient (" + Num(l.ambient) + ") and diffuse (" +
-                     Num(l.diffuse) + ") must be >= 0 with a sum <= 1.5");
+    errors.push_back("world.lighting.ambient (" + FormatNumber(l.ambient) + ") and diffuse (" +
+                     FormatNumber(l.diffuse) + ") must be >= 0 with a sum <= 1.5");
   }
   for (size_t k = 0; k < p.regions.size(); ++k) {
     const WorldRegionParams& r = p.regions[k];
@@ -63,8 +58,8 @@ std::vector<std::string> ValidateWorldParams(const WorldParams& p) {
       errors.push_back(key + " must have x_min < x_max and y_min < y_max");
     }
     if (r.height > p.wall_height) {
-      errors.push_back(key + ".height (" + Num(r.height) + ") must be <= world.wall_height (" +
-                       Num(p.wall_height) + ")");
+      errors.push_back(key + ".height (" + FormatNumber(r.height) + ") must be <= world.wall_height (" +
+                       FormatNumber(p.wall_height) + ")");
     }
     if (r.height == 0.0) errors.push_back(key + ".height must be > 0 (or < 0 for the wall height)");
     if (!ValidColor(r.color)) errors.push_back(key + ".color must be three numbers in 0..255");
@@ -95,24 +90,24 @@ std::vector<std::string> ValidateWorldParams(const WorldParams& p) {
     positive(key + ".depth", s.depth);
     positive(key + ".height", s.height);
     if (s.height > p.wall_height) {
-      errors.push_back(key + ".height (" + Num(s.height) + ") must be <= world.wall_height (" +
-                       Num(p.wall_height) + ")");
+      errors.push_back(key + ".height (" + FormatNumber(s.height) + ") must be <= world.wall_height (" +
+                       FormatNumber(p.wall_height) + ")");
     }
     if (!ValidColor(s.color)) errors.push_back(key + ".color must be three numbers in 0..255");
     check_tag(key + ".tags[0]", s.tag_ids[0], s.tag_family, s.tag_size);
     check_tag(key + ".tags[1]", s.tag_ids[1], s.tag_family, s.tag_size);
     const double printed = s.tag_size * 1.25;  // tag36h11's printed square; others are close
     if (s.tag_spacing < printed) {
-      errors.push_back(key + ".tag_spacing (" + Num(s.tag_spacing) +
-                       ") must leave the two printed tags apart (>= " + Num(printed) + ")");
+      errors.push_back(key + ".tag_spacing (" + FormatNumber(s.tag_spacing) +
+                       ") must leave the two printed tags apart (>= " + FormatNumber(printed) + ")");
     }
     if (s.tag_spacing + printed > s.length) {
-      errors.push_back(key + ": the tags (spacing " + Num(s.tag_spacing) + " + printed size " +
-                       Num(printed) + ") do not fit on the front face (length " + Num(s.length) + ")");
+      errors.push_back(key + ": the tags (spacing " + FormatNumber(s.tag_spacing) + " + printed size " +
+                       FormatNumber(printed) + ") do not fit on the front face (length " + FormatNumber(s.length) + ")");
     }
     if (s.tag_center_height - printed / 2 < 0.0 || s.tag_center_height + printed / 2 > s.height) {
-      errors.push_back(key + ".tag_center_height (" + Num(s.tag_center_height) +
-                       ") puts the tags off the front face (height " + Num(s.height) + ")");
+      errors.push_back(key + ".tag_center_height (" + FormatNumber(s.tag_center_height) +
+                       ") puts the tags off the front face (height " + FormatNumber(s.height) + ")");
     }
   }
   for (size_t k = 0; k < p.tags.size(); ++k) {
