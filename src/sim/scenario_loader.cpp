@@ -354,6 +354,22 @@ void ReadEvents(Reader& top, std::vector<std::string>* errors, Scenario* s) {
   });
 }
 
+// An enabled camera needs its calibration file: `load` reads it; a missing
+// name or an unreadable file becomes one message.
+template <typename Load>
+void LoadCalibration(Reader* r, const std::string& name, const char* expected, const std::string& key,
+                     Load&& load, std::vector<std::string>* errors) {
+  if (name.empty()) {
+    r->error("calibration", std::string("is required (") + expected + ")");
+    return;
+  }
+  try {
+    load();
+  } catch (const std::exception& e) {
+    errors->push_back(key + ": " + e.what());
+  }
+}
+
 void ReadSceneParams(Reader& r, SceneRenderParams* p) {
   r.integer("edge_samples", &p->edge_samples);
   r.num("edge_threshold", &p->edge_threshold);
@@ -435,15 +451,8 @@ void ReadSensors(Reader& r, const std::string& base, std::vector<std::string>* e
     }
     c.finish();
     if (p.enabled) {
-      if (calibration.empty()) {
-        c.error("calibration", "is required (a ROS camera_info YAML)");
-      } else {
-        try {
-          p.calibration = LoadCameraCalibration(p.calibration_file);
-        } catch (const std::exception& e) {
-          errors->push_back(std::string("sensors.camera.calibration: ") + e.what());
-        }
-      }
+      LoadCalibration(&c, calibration, "a ROS camera_info YAML", "sensors.camera.calibration",
+                      [&] { p.calibration = LoadCameraCalibration(p.calibration_file); }, errors);
     }
   } else {
     s->camera.enabled = false;
@@ -465,15 +474,8 @@ void ReadSensors(Reader& r, const std::string& base, std::vector<std::string>* e
     c.num("noise_sigma", &p.render.noise_sigma);
     c.finish();
     if (p.enabled) {
-      if (calibration.empty()) {
-        c.error("calibration", "is required (an omnicamera calibration YAML)");
-      } else {
-        try {
-          p.calibration = LoadOmniCameraCalibration(p.calibration_file);
-        } catch (const std::exception& e) {
-          errors->push_back(std::string("sensors.omnicam.calibration: ") + e.what());
-        }
-      }
+      LoadCalibration(&c, calibration, "an omnicamera calibration YAML", "sensors.omnicam.calibration",
+                      [&] { p.calibration = LoadOmniCameraCalibration(p.calibration_file); }, errors);
     }
   } else {
     s->omnicam.enabled = false;
