@@ -121,7 +121,7 @@ void LocalizerNode::applyStartupPose() {
   } else if (params_.global_localization_on_start) {
     if (localizer_->globalLocalization()) ROS_INFO("tag_amcl: global localization on start");
   } else {
-    ROS_INFO("tag_amcl: UNINITIALIZED; waiting for %s, a tag seed or %s",
+    ROS_INFO("tag_amcl: UNINITIALIZED; waiting for %s or %s",
              nh_.resolveName(kInitialPoseTopic).c_str(),
              nh_.resolveName(kGlobalLocalizationService).c_str());
   }
