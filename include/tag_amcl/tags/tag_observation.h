@@ -1,0 +1,25 @@
+#pragma once
+// One detected tag as the solvers see it: its centre projected onto the
+// floor plane in base_link and, for the single-tag solver, the yaw of its
+// normal (pointing out of the face) in base_link.
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace tag_amcl {
+
+struct TagObservation {
+  int id = 0;
+  std::string family = "tag36h11";
+  Eigen::Vector2d position_in_base = Eigen::Vector2d::Zero();  // m, x forward, y left
+  // rad, yaw of the tag's outward normal in base_link; NaN when not measured
+  // (the dual and multi-tag solvers never use it).
+  double normal_yaw_in_base = std::numeric_limits<double>::quiet_NaN();
+
+  double range() const { return position_in_base.norm(); }
+};
+
+}  // namespace tag_amcl
