@@ -80,14 +80,7 @@ CameraRenderer::CameraRenderer(const CameraRenderParams& params, const CameraCal
   if (!(scene.bin_step > 0.0)) scene.bin_step = 0.25 / std::max(model_.fx(), model_.fy());
   scene_ = std::make_unique<SceneRenderer>(world, w, h, base_rays, optical_in_base_.translation(), scene);
   const LightingParams& l = world.params().lighting;
-  light_dir_[0] = static_cast<float>(std::cos(l.elevation) * std::cos(l.azimuth));
-  light_dir_[1] = static_cast<float>(std::cos(l.elevation) * std::sin(l.azimuth));
-  light_dir_[2] = static_cast<float>(std::sin(l.elevation));
-  ambient_ = static_cast<float>(l.ambient);
-  diffuse_ = static_cast<float>(l.diffuse);
-  inv_atten2_ = l.attenuation_distance > 0.0
-                    ? static_cast<float>(1.0 / (l.attenuation_distance * l.attenuation_distance))
-                    : 0.0f;
+  light_ = Shading(l);
 }
 
 void CameraRenderer::renderTags(const Pose2& base_in_map, float* color, const float* depth) {
@@ -165,13 +158,13 @@ void CameraRenderer::renderTags(const Pose2& base_in_map, float* color, const fl
     };
     // Light on the tag: its normal in the map.
     const Eigen::Vector3d n_map = tag.tag_in_map.linear().col(2);
-    const float light = ambient_ + diffuse_ * (0.5f + 0.5f * static_cast<float>(
-                                                              n_map.x() * light_dir_[0] +
-                                                              n_map.y() * light_dir_[1] +
-                                                              n_map.z() * light_dir_[2]));
+    const float light = light_.ambient + light_.diffuse * (0.5f + 0.5f * static_cast<float>(
+                                                              n_map.x() * light_.dir[0] +
+                                                              n_map.y() * light_.dir[1] +
+                                                              n_map.z() * light_.dir[2]));
     const float white = params_.tag_white * light, black = params_.tag_black * light;
     auto albedo = [&](int cls) { return pattern.cells[cls] ? white : black; };
-    auto atten = [&](float d) { return 1.0f / (1.0f + d * d * inv_atten2_); };
+    auto atten = [&](float d) { return 1.0f / (1.0f + d * d * light_.inv_atten2); };
 
     const int gw = u1 - u0 + 2;
     classes_.resize(static_cast<size_t>(gw) * (v1 - v0 + 2));

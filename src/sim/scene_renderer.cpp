@@ -33,16 +33,9 @@ SceneRenderer::SceneRenderer(const World& world, int width, int height,
 
   const WorldParams& wp = world.params();
   const LightingParams& l = wp.lighting;
-  light_dir_[0] = static_cast<float>(std::cos(l.elevation) * std::cos(l.azimuth));
-  light_dir_[1] = static_cast<float>(std::cos(l.elevation) * std::sin(l.azimuth));
-  light_dir_[2] = static_cast<float>(std::sin(l.elevation));
-  ambient_ = static_cast<float>(l.ambient);
-  diffuse_ = static_cast<float>(l.diffuse);
-  inv_atten2_ = l.attenuation_distance > 0.0
-                    ? static_cast<float>(1.0 / (l.attenuation_distance * l.attenuation_distance))
-                    : 0.0f;
-  const float up_light = ambient_ + diffuse_ * (0.5f + 0.5f * light_dir_[2]);
-  const float down_light = ambient_ + diffuse_ * (0.5f - 0.5f * light_dir_[2]);
+  light_ = Shading(l);
+  const float up_light = light_.ambient + light_.diffuse * (0.5f + 0.5f * light_.dir[2]);
+  const float down_light = light_.ambient + light_.diffuse * (0.5f - 0.5f * light_.dir[2]);
   for (const WorldMaterial& m : world.materials()) {
     Material out;
     out.height = static_cast<float>(m.height);
@@ -117,7 +110,7 @@ void SceneRenderer::castProfile(const Pose2& base_in_map) {
   double vx, vy;
   base_in_map.transformPoint(viewpoint_in_base_.x(), viewpoint_in_base_.y(), &vx, &vy);
   view_z_ = static_cast<float>(viewpoint_in_base_.z());
-  const float neutral = ambient_ + diffuse_ * 0.5f;
+  const float neutral = light_.ambient + light_.diffuse * 0.5f;
   for (int b = 0; b < bins_; ++b) {
     Bin& bin = profile_[b];
     bin.n_layers = 0;
@@ -130,9 +123,9 @@ void SceneRenderer::castProfile(const Pose2& base_in_map) {
                        const float light =
                            (h.normal_x == 0.0 && h.normal_y == 0.0)
                                ? neutral
-                               : ambient_ + diffuse_ * (0.5f + 0.5f * static_cast<float>(
-                                                                      h.normal_x * light_dir_[0] +
-                                                                      h.normal_y * light_dir_[1]));
+                               : light_.ambient + light_.diffuse * (0.5f + 0.5f * static_cast<float>(
+                                                                      h.normal_x * light_.dir[0] +
+                                                                      h.normal_y * light_.dir[1]));
                        const float s = static_cast<float>(h.range);
                        // Full height, or too tall for any of the camera's rays
                        // to pass over: nothing behind it is seen.
@@ -217,7 +210,7 @@ float SceneRenderer::shade(float bin_coord, float slope, float* out) const {
     }
   }
   const float d = s * std::sqrt(1.0f + slope * slope);
-  const float f = light / (1.0f + d * d * inv_atten2_);
+  const float f = light / (1.0f + d * d * light_.inv_atten2);
   if (C == 1) out[0] = grey * f;
   else for (int c = 0; c < C; ++c) out[c] = col[c] * f;
   return d;

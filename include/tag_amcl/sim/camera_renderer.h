@@ -22,6 +22,7 @@
 #include "tag_amcl/sim/camera_calibration.h"
 #include "tag_amcl/sim/pinhole_camera_model.h"
 #include "tag_amcl/sim/scene_renderer.h"
+#include "tag_amcl/sim/shading.h"
 #include "tag_amcl/sim/world.h"
 
 namespace tag_amcl {
@@ -83,8 +84,7 @@ class CameraRenderer {
   std::vector<float> color_, depth_, accum_;
   std::vector<int> classes_;
   int last_tag_edges_ = 0;
-  float light_dir_[3];
-  float ambient_ = 0, diffuse_ = 0, inv_atten2_ = 0;
+  Shading light_;
 };
 
 }  // namespace tag_amcl

@@ -23,6 +23,7 @@
 
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/sim/grid_ray_caster.h"
+#include "tag_amcl/sim/shading.h"
 #include "tag_amcl/sim/world.h"
 
 namespace tag_amcl {
@@ -88,9 +89,7 @@ class SceneRenderer {
   float max_slope_ = 0.0f;  // steepest upward corner ray
   float floor_color_[3], ceiling_color_[3], background_[3];
   float floor_grey_ = 0, ceiling_grey_ = 0, background_grey_ = 0;
-  float inv_atten2_ = 0.0f;
-  float light_dir_[3];
-  float ambient_ = 0, diffuse_ = 0;
+  Shading light_;
 
   // Corners: continuous bin coordinate and slope (NaN: no ray).
   std::vector<float> corner_bin_, corner_slope_;
