@@ -10,7 +10,7 @@
 
 #include <Eigen/Geometry>
 
-#include "tag_amcl/sim/camera_calibration.h"
+#include "tag_amcl/camera/camera_calibration.h"
 #include "tag_amcl/sim/sim_outputs.h"
 
 namespace tag_amcl {

@@ -19,8 +19,8 @@
 
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/common/random.h"
-#include "tag_amcl/sim/camera_calibration.h"
-#include "tag_amcl/sim/pinhole_camera_model.h"
+#include "tag_amcl/camera/camera_calibration.h"
+#include "tag_amcl/camera/pinhole_camera_model.h"
 #include "tag_amcl/sim/scene_renderer.h"
 #include "tag_amcl/sim/shading.h"
 #include "tag_amcl/sim/world.h"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tag_amcl/sim/camera_calibration.h"
+#include "tag_amcl/camera/camera_calibration.h"
 #include "tag_amcl/sim/camera_renderer.h"
 #include "tag_amcl/sim/laser_simulator.h"
 #include "tag_amcl/sim/odometry_simulator.h"

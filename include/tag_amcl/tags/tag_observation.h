@@ -18,6 +18,12 @@ struct TagObservation {
   // rad, yaw of the tag's outward normal in base_link; NaN when not measured
   // (the dual and multi-tag solvers never use it).
   double normal_yaw_in_base = std::numeric_limits<double>::quiet_NaN();
+  // m, the tag centre in base_link before projection onto the floor (z: its
+  // height); zero when the observation was not made from an image.
+  Eigen::Vector3d center_in_base = Eigen::Vector3d::Zero();
+  // rad, angle between the tag's normal and the line of sight from the
+  // camera to the tag centre (0 = seen head-on); feeds the noise model.
+  double incidence = 0.0;
 
   double range() const { return position_in_base.norm(); }
 };

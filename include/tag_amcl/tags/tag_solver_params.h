@@ -12,6 +12,12 @@ struct TagSolverParams {
   // sigma(range) = position_sigma_base + position_sigma_per_m * range.
   double position_sigma_base = 0.01;     // m
   double position_sigma_per_m = 0.005;   // m per m of range
+  // Growth with the incidence angle theta between the tag's normal and the
+  // line of sight: sigma is multiplied by
+  // 1 + position_sigma_incidence_gain * (1 / cos(theta) - 1)
+  // (theta clamped to position_sigma_max_incidence).
+  double position_sigma_incidence_gain = 0.0;
+  double position_sigma_max_incidence = 1.3;  // rad (~75 deg)
   // Noise of the measured normal yaw of one tag (single-tag solver only), rad.
   double normal_yaw_sigma = 0.035;       // ~2 deg
   // Tags farther than this from base_link are not used, m.
@@ -28,9 +34,9 @@ struct TagSolverParams {
   // is tried (deterministic).
   int ransac_max_iterations = 100;
 
-  double positionSigma(double range) const {
-    return position_sigma_base + position_sigma_per_m * range;
-  }
+  // Grows with 1 / cos(incidence) (a tag seen obliquely is foreshortened);
+  // incidence in rad, 0 = head-on. Constants to be fitted (issue 4, item 3).
+  double positionSigma(double range, double incidence = 0.0) const;
 };
 
 // Messages naming field, value and rule; empty when the parameters are valid.

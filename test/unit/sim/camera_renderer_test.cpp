@@ -21,7 +21,7 @@
 #include "tag_amcl/sim/omni_camera_renderer.h"
 #include "tag_amcl/sim/scenario_loader.h"
 #include "tag_amcl/sim/simulator.h"
-#include "tag_amcl/sim/camera_calibration.h"
+#include "tag_amcl/camera/camera_calibration.h"
 #include "tag_amcl/sim/pose3.h"
 #include "tag_amcl/sim/tag_family.h"
 

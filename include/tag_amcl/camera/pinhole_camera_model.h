@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "tag_amcl/sim/camera_calibration.h"
+#include "tag_amcl/camera/camera_calibration.h"
 
 namespace tag_amcl {
 

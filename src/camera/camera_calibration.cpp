@@ -1,4 +1,4 @@
-#include "tag_amcl/sim/camera_calibration.h"
+#include "tag_amcl/camera/camera_calibration.h"
 
 #include <yaml-cpp/yaml.h>
 

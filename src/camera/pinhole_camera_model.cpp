@@ -1,4 +1,4 @@
-#include "tag_amcl/sim/pinhole_camera_model.h"
+#include "tag_amcl/camera/pinhole_camera_model.h"
 
 #include <Eigen/LU>
 #include <cmath>
