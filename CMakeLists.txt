@@ -11,26 +11,27 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs diagnostic_msgs
   diagnostic_updater tf2 tf2_ros tf2_geometry_msgs tf2_msgs message_filters message_generation
-  rosgraph_msgs)
+  rosgraph_msgs visualization_msgs image_transport cv_bridge pluginlib)
 find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
 pkg_check_modules(APRILTAG REQUIRED apriltag)
 
-add_message_files(FILES LocalizationStatus.msg)
-generate_messages(DEPENDENCIES std_msgs)
+file(GLOB MESSAGE_FILES RELATIVE ${PROJECT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
+add_message_files(FILES ${MESSAGE_FILES})
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES tag_amcl_core tag_amcl_ros
-  CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs message_runtime
+  CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs message_runtime pluginlib
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------
 # Core: C++17 + Eigen + OpenCV + yaml-cpp, no ROS headers.
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
-  src/common/*.cpp src/map/*.cpp src/filter/*.cpp src/tags/*.cpp src/features/*.cpp src/sim/*.cpp)
+  src/common/*.cpp src/camera/*.cpp src/map/*.cpp src/filter/*.cpp src/tags/*.cpp src/features/*.cpp src/sim/*.cpp)
 add_library(tag_amcl_core ${CORE_SOURCES})
 target_include_directories(tag_amcl_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
   ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS} ${APRILTAG_INCLUDE_DIRS})
@@ -65,10 +66,13 @@ endforeach()
 
 # ---------------------------------------------------------------------------
 # Benchmarks (programs, not tests).
-if(EXISTS ${PROJECT_SOURCE_DIR}/benchmarks/filter_bench.cpp)
-  add_executable(filter_bench benchmarks/filter_bench.cpp)
-  target_link_libraries(filter_bench tag_amcl_core)
-endif()
+# Every benchmarks/<name>_bench.cpp is one program linked to the core.
+file(GLOB BENCHMARK_SOURCES CONFIGURE_DEPENDS benchmarks/*_bench.cpp)
+foreach(bench_source ${BENCHMARK_SOURCES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(${bench_name} ${bench_source})
+  target_link_libraries(${bench_name} tag_amcl_core)
+endforeach()
 
 install(TARGETS tag_amcl_core tag_amcl_ros ${PROGRAMS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

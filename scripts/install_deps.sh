@@ -23,6 +23,9 @@ PACKAGES=(
   python3-tf2-ros
   # math, images, config
   libeigen3-dev libopencv-dev libyaml-cpp-dev libapriltag-dev
+  libcv-bridge-dev libimage-transport-dev image-transport-tools
+  # rviz config, panel plugin and its headless screenshot test
+  rviz librviz-dev qtbase5-dev xvfb imagemagick x11-utils
   # bags, tests, tools
   librosbag-dev python3-rosbag python3-rostest librostest-dev
   python3-rospy python3-roslaunch
