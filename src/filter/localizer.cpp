@@ -1,5 +1,8 @@
 #include "tag_amcl/filter/localizer.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -21,6 +24,7 @@ std::vector<std::string> ValidateLocalizerParams(const LocalizerParams& p) {
   if (!(p.converged_sigma_xy > 0.0) || !(p.converged_sigma_yaw > 0.0)) {
     errors.push_back("converged_sigma_xy and converged_sigma_yaw must be > 0");
   }
+  for (auto& e : ValidateTagSeedParams(p.seeding)) errors.push_back(e);
   return errors;
 }
 
@@ -51,7 +55,11 @@ Localizer::Localizer(const LocalizerParams& params, std::shared_ptr<const Occupa
 }
 
 void Localizer::setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covariance) {
-  filter_.initGaussian(base_in_map, covariance);
+  setPose(base_in_map, covariance, -1);
+}
+
+void Localizer::setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covariance, int particles) {
+  filter_.initGaussian(base_in_map, covariance, particles);
   // amcl: the next scan re-anchors odometry and updates without motion.
   has_odom_reference_ = false;
   resample_count_ = 0;
@@ -77,10 +85,71 @@ void Localizer::reset() {
   resample_count_ = 0;
   filter_.mutableParticles().resize(0);
   map_to_odom_ = Pose2();
+  has_pending_seed_ = false;
+  reseed_requested_ = false;
+  inconsistent_seeds_in_row_ = 0;
+}
+
+void Localizer::submitTagSeed(const TagSeed& seed) {
+  pending_seed_ = seed;
+  has_pending_seed_ = true;
+}
+
+SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, double* mahalanobis2) {
+  const TagSeedParams& p = params_.seeding;
+  if (!p.use_tag_seeds || !seed.base_in_map.isFinite() || !seed.odom_at_stamp.isFinite() ||
+      !seed.covariance.allFinite()) {
+    return SeedOutcome::kIgnored;
+  }
+  // The seed holds at the image stamp; odometry carries it to this scan.
+  const Pose2 seed_now = seed.base_in_map * Between(seed.odom_at_stamp, odom_pose);
+  Eigen::Matrix3d covariance = 0.5 * (seed.covariance + seed.covariance.transpose());
+  const double floors[3] = {p.seed_min_sigma_xy, p.seed_min_sigma_xy, p.seed_min_sigma_yaw};
+  for (int i = 0; i < 3; ++i) covariance(i, i) = std::max(covariance(i, i), floors[i] * floors[i]);
+
+  const bool replace = reseed_requested_ || !has_estimate_ ||
+                       state_ == LocalizationState::kUninitialized ||
+                       state_ == LocalizationState::kGlobal ||
+                       state_ == LocalizationState::kKidnapped;
+  if (replace) {
+    setPose(seed_now, covariance, p.seed_particles);
+    reseed_requested_ = false;
+    inconsistent_seeds_in_row_ = 0;
+    return SeedOutcome::kSeeded;
+  }
+  const Pose2 estimate_now = poseAt(odom_pose);
+  const Eigen::Vector3d d(seed_now.x - estimate_now.x, seed_now.y - estimate_now.y,
+                          AngleDiff(seed_now.yaw, estimate_now.yaw));
+  const Eigen::Matrix3d combined = covariance + covariance_;
+  *mahalanobis2 = d.dot(combined.ldlt().solve(d));
+  if (!(*mahalanobis2 <= p.seed_consistency_chi2)) {
+    ++inconsistent_seeds_in_row_;
+    return SeedOutcome::kInconsistent;
+  }
+  inconsistent_seeds_in_row_ = 0;
+  if (p.seed_fusion == SeedFusion::kReweight) reweightBySeed(seed_now, covariance);
+  return SeedOutcome::kConsistent;
+}
+
+void Localizer::reweightBySeed(const Pose2& seed, const Eigen::Matrix3d& covariance) {
+  const Eigen::Matrix3d information = covariance.inverse();
+  ParticleSet& set = filter_.mutableParticles();
+  double* w = set.weight();
+  for (size_t i = 0; i < set.size(); ++i) {
+    const Eigen::Vector3d d(set.x()[i] - seed.x, set.y()[i] - seed.y,
+                            AngleDiff(set.yaw()[i], seed.yaw));
+    w[i] *= std::exp(-0.5 * d.dot(information * d));
+  }
+  set.normalizeWeights();
 }
 
 ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan) {
   ScanUpdate result;
+  if (has_pending_seed_) {
+    has_pending_seed_ = false;
+    result.seed_applied = true;
+    result.seed_outcome = applySeed(pending_seed_, odom_pose, &result.seed_mahalanobis2);
+  }
   if (!initialized()) return result;
 
   bool update = false;

@@ -95,6 +95,10 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       kGlobalLocalizationService, &LocalizerNode::globalLocalizationService, this);
   nomotion_server_ =
       nh_.advertiseService(kNoMotionUpdateService, &LocalizerNode::noMotionUpdateService, this);
+  if (params_.localizer.seeding.use_tag_seeds) {
+    tag_seed_subscriber_ = nh_.subscribe(kTagSeedTopic, 5, &LocalizerNode::tagSeedReceived, this);
+  }
+  reseed_server_ = private_nh_.advertiseService(kReseedService, &LocalizerNode::reseedService, this);
 
   diagnostics_.setHardwareID("none");
   diagnostics_.add("Localization", this, &LocalizerNode::diagnose);
@@ -121,8 +125,10 @@ void LocalizerNode::applyStartupPose() {
   } else if (params_.global_localization_on_start) {
     if (localizer_->globalLocalization()) ROS_INFO("tag_amcl: global localization on start");
   } else {
-    ROS_INFO("tag_amcl: UNINITIALIZED; waiting for %s or %s",
+    ROS_INFO("tag_amcl: UNINITIALIZED; waiting for %s, %s or %s",
              nh_.resolveName(kInitialPoseTopic).c_str(),
+             params_.localizer.seeding.use_tag_seeds ? nh_.resolveName(kTagSeedTopic).c_str()
+                                                     : "(tag seeds off)",
              nh_.resolveName(kGlobalLocalizationService).c_str());
   }
   publishStatus(ros::Time::now());
@@ -244,7 +250,9 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   last_scan_stamp_ = std::max(last_scan_stamp_, stamp);
   ++scans_processed_;
 
+  if (pending_seed_) submitPendingSeed();
   const ScanUpdate update = localizer_->processScan(odom_pose, scan);
+  if (update.seed_applied) reportSeedOutcome(update);
   if (update.filter_updated && update.used_beams == 0) {
     ROS_WARN_THROTTLE(5.0,
                       "tag_amcl: scan at %.3f has no usable range (%zu readings, all NaN, inf or "
@@ -309,7 +317,7 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   }
   status.w_slow = localizer_->wSlow();
   status.w_fast = localizer_->wFast();
-  status.last_seed_age = -1.0;
+  status.last_seed_age = last_seed_stamp_.isZero() ? -1.0 : std::max(0.0, (stamp - last_seed_stamp_).toSec());
   status.update_count = localizer_->updateCount();
   status_publisher_.publish(status);
 }
@@ -375,6 +383,95 @@ bool LocalizerNode::noMotionUpdateService(std_srvs::Empty::Request&, std_srvs::E
   return true;
 }
 
+void LocalizerNode::tagSeedReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg) {
+  if (!localizer_) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring tag seed: no map yet");
+    return;
+  }
+  if (StripSlash(msg->header.frame_id) != params_.global_frame_id) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring tag seed in frame '%s'; seeds must be in '%s'",
+                      msg->header.frame_id.c_str(), params_.global_frame_id.c_str());
+    return;
+  }
+  const Pose2 pose = ToPose2(msg->pose.pose);
+  const Eigen::Matrix3d covariance = ToCovariance3(msg->pose.covariance);
+  if (!pose.isFinite() || !covariance.allFinite() || covariance.diagonal().minCoeff() < 0.0) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring tag seed with non-finite values or negative variances");
+    return;
+  }
+  ++seeds_received_;
+  pending_seed_ = msg;  // a newer seed replaces one still waiting
+  submitPendingSeed();
+}
+
+bool LocalizerNode::submitPendingSeed() {
+  const ros::Time stamp = pending_seed_->header.stamp;
+  TagSeed seed;
+  std::string error;
+  if (!lookupOdomPose(stamp, &seed.odom_at_stamp, &error)) {
+    // Odometry at the image stamp may not have arrived yet: retry with the
+    // next scan, unless the seed is older than anything tf still holds.
+    if ((ros::Time::now() - stamp).toSec() > params_.scan_tf_timeout) {
+      ROS_WARN("tag_amcl: dropped the tag seed stamped %.3f: no odometry (%s -> %s) at its stamp: %s",
+               stamp.toSec(), params_.odom_frame_id.c_str(), params_.base_frame_id.c_str(),
+               error.c_str());
+      pending_seed_.reset();
+    }
+    return false;
+  }
+  seed.base_in_map = ToPose2(pending_seed_->pose.pose);
+  seed.covariance = ToCovariance3(pending_seed_->pose.covariance);
+  localizer_->submitTagSeed(seed);
+  last_seed_stamp_ = stamp;
+  pending_seed_.reset();
+  return true;
+}
+
+void LocalizerNode::reportSeedOutcome(const ScanUpdate& update) {
+  switch (update.seed_outcome) {
+    case SeedOutcome::kSeeded: {
+      const Pose2& p = localizer_->estimate();
+      ROS_INFO("tag_amcl: seeded from tags: %d particles drawn around (%.3f, %.3f, %.3f), %zu "
+               "after the first update",
+               params_.localizer.seeding.seed_particles, p.x, p.y, p.yaw,
+               localizer_->particles().size());
+      break;
+    }
+    case SeedOutcome::kInconsistent:
+      ROS_WARN_THROTTLE(2.0,
+                        "tag_amcl: tag seed disagrees with the estimate (squared Mahalanobis "
+                        "distance %.1f > seed_consistency_chi2 %.1f; %d in a row)",
+                        update.seed_mahalanobis2, params_.localizer.seeding.seed_consistency_chi2,
+                        localizer_->inconsistentSeedsInRow());
+      break;
+    case SeedOutcome::kConsistent:
+      ROS_DEBUG("tag_amcl: tag seed consistent (squared Mahalanobis distance %.2f)",
+                update.seed_mahalanobis2);
+      break;
+    case SeedOutcome::kIgnored:
+      ROS_WARN_THROTTLE(5.0, "tag_amcl: tag seed ignored (not finite)");
+      break;
+  }
+}
+
+bool LocalizerNode::reseedService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  if (!localizer_) {
+    res.success = false;
+    res.message = "no map yet";
+    return true;
+  }
+  if (!params_.localizer.seeding.use_tag_seeds) {
+    res.success = false;
+    res.message = "use_tag_seeds is false: tag seeds are not subscribed";
+    return true;
+  }
+  localizer_->requestReseed();
+  res.success = true;
+  res.message = "the next tag seed replaces the particle set";
+  ROS_INFO("tag_amcl: %s", res.message.c_str());
+  return true;
+}
+
 void LocalizerNode::watchClock(const ros::SteadyTimerEvent&) {
   const ros::Time now = ros::Time::now();
   // A bag restarted with --clock (or a simulator reset) sends time backwards:
@@ -392,6 +489,8 @@ void LocalizerNode::resetAfterTimeJump() {
   scan_queue_->clear();
   laser_mounts_.clear();
   last_scan_stamp_ = ros::Time();
+  last_seed_stamp_ = ros::Time();
+  pending_seed_.reset();
   if (localizer_) {
     localizer_->reset();
     applyStartupPose();

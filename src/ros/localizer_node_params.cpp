@@ -66,6 +66,17 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   r->get("converged_sigma_xy", &l.converged_sigma_xy);
   r->get("converged_sigma_yaw", &l.converged_sigma_yaw);
 
+  // Tag seeds (tag_localizer_node's tag_seed).
+  r->get("use_tag_seeds", &l.seeding.use_tag_seeds);
+  r->get("seed_particles", &l.seeding.seed_particles);
+  r->get("seed_min_sigma_xy", &l.seeding.seed_min_sigma_xy);
+  r->get("seed_min_sigma_yaw", &l.seeding.seed_min_sigma_yaw);
+  r->get("seed_consistency_chi2", &l.seeding.seed_consistency_chi2);
+  std::string fusion = ToString(l.seeding.seed_fusion);
+  if (r->get("seed_fusion", &fusion) && !ParseSeedFusion(fusion, &l.seeding.seed_fusion)) {
+    errors->push_back("seed_fusion '" + fusion + "' is not one of none, reweight");
+  }
+
   // Frames, tf, map.
   r->get("global_frame_id", &p.global_frame_id);
   r->get("odom_frame_id", &p.odom_frame_id);

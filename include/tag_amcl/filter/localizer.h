@@ -21,6 +21,7 @@
 #include "tag_amcl/filter/motion_model.h"
 #include "tag_amcl/filter/particle_filter.h"
 #include "tag_amcl/filter/sensor_model.h"
+#include "tag_amcl/filter/tag_seed.h"
 #include "tag_amcl/map/likelihood_field.h"
 #include "tag_amcl/map/occupancy_map.h"
 
@@ -37,6 +38,7 @@ struct LocalizerParams {
   // CONVERGING/GLOBAL -> TRACKING once the whole set is this tight.
   double converged_sigma_xy = 0.25;   // m
   double converged_sigma_yaw = 0.15;  // rad
+  TagSeedParams seeding;
 };
 
 std::vector<std::string> ValidateLocalizerParams(const LocalizerParams& params);
@@ -46,6 +48,9 @@ struct ScanUpdate {
   bool resampled = false;
   int valid_beams = 0;          // valid readings in the scan
   int used_beams = 0;           // beams scored
+  bool seed_applied = false;    // a queued tag seed was applied before the update
+  SeedOutcome seed_outcome = SeedOutcome::kIgnored;
+  double seed_mahalanobis2 = 0.0;  // squared distance of the seed from the estimate (not when seeded)
 };
 
 class Localizer {
@@ -57,12 +62,28 @@ class Localizer {
   // A pose belief (base_link in map) from the user or a seed. State ->
   // CONVERGING, or TRACKING when the covariance is already tight.
   void setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covariance);
+  // The same with `particles` particles (-1: max_particles).
+  void setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covariance, int particles);
   // Uniform particles over free space; false when the map has no free cell.
   bool globalLocalization();
   // The next scan updates the filter even without motion (amcl service).
   void requestNoMotionUpdate() { force_update_ = true; }
   // Back to UNINITIALIZED (e.g. time jumped backwards).
   void reset();
+
+  // Queues a tag seed (replacing one still queued); the next processScan
+  // moves it through odometry from its image stamp to the scan's odometry
+  // pose and applies it before the filter update. When UNINITIALIZED, GLOBAL
+  // or KIDNAPPED (or after requestReseed) the seed replaces the set by
+  // seeding.seed_particles particles; otherwise it is compared with the
+  // estimate (consistent: optionally fused; inconsistent: counted).
+  void submitTagSeed(const TagSeed& seed);
+  bool hasPendingSeed() const { return has_pending_seed_; }
+  // The next seed replaces the particle set whatever the state.
+  void requestReseed() { reseed_requested_ = true; }
+  // Seeds in a row that disagreed with the estimate (0 after a consistent one
+  // or a re-seed): the kidnap monitor's evidence.
+  int inconsistentSeedsInRow() const { return inconsistent_seeds_in_row_; }
 
   // `odom_pose` is base_link in odom at the scan's stamp.
   ScanUpdate processScan(const Pose2& odom_pose, const LaserScan& scan);
@@ -92,6 +113,8 @@ class Localizer {
  private:
   void updateEstimate(const Pose2& odom_pose);
   void updateState();
+  SeedOutcome applySeed(const TagSeed& seed, const Pose2& odom_pose, double* mahalanobis2);
+  void reweightBySeed(const Pose2& seed, const Eigen::Matrix3d& covariance);
 
   const LocalizerParams params_;
   std::shared_ptr<const OccupancyMap> map_;
@@ -113,6 +136,11 @@ class Localizer {
   Pose2 estimate_;
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
   Pose2 map_to_odom_;
+
+  bool has_pending_seed_ = false;
+  TagSeed pending_seed_;
+  bool reseed_requested_ = false;
+  int inconsistent_seeds_in_row_ = 0;
 };
 
 }  // namespace tag_amcl

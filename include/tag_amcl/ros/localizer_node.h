@@ -1,6 +1,6 @@
 #pragma once
-// tag_amcl_node's ROS wiring: scans through a tf2 message filter, odometry
-// from tf, initial poses and services in; pose, particles, map -> odom tf,
+// tag_amcl_node's ROS wiring: scans (queued until their odometry tf
+// arrives), odometry from tf, initial poses, tag seeds and services in; pose, particles, map -> odom tf,
 // status and diagnostics out. All localization happens in tag_amcl::Localizer.
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_srvs/Empty.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
@@ -40,6 +41,10 @@ class LocalizerNode {
   void initialPoseReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg);
   bool globalLocalizationService(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool noMotionUpdateService(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
+  void tagSeedReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg);
+  bool submitPendingSeed();
+  void reportSeedOutcome(const ScanUpdate& update);
+  bool reseedService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response&);
   void watchClock(const ros::SteadyTimerEvent&);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
@@ -61,10 +66,10 @@ class LocalizerNode {
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   std::unique_ptr<ScanQueue> scan_queue_;
   ros::SteadyTimer scan_poll_timer_;  // runs only while scans wait for tf
-  ros::Subscriber scan_subscriber_, initial_pose_subscriber_, map_subscriber_;
+  ros::Subscriber scan_subscriber_, initial_pose_subscriber_, map_subscriber_, tag_seed_subscriber_;
   ros::Publisher pose_publisher_, particle_publisher_, status_publisher_;
   ros::Publisher map_publisher_, map_metadata_publisher_;
-  ros::ServiceServer global_localization_server_, nomotion_server_;
+  ros::ServiceServer global_localization_server_, nomotion_server_, reseed_server_;
   ros::SteadyTimer clock_timer_;
   diagnostic_updater::Updater diagnostics_;
 
@@ -77,6 +82,11 @@ class LocalizerNode {
   bool map_received_ = false;
   LocalizationState last_state_ = LocalizationState::kUninitialized;
   uint64_t scans_processed_ = 0;
+
+  // A tag seed waiting for the odometry at its stamp (tf may lag the image).
+  geometry_msgs::PoseWithCovarianceStampedConstPtr pending_seed_;
+  ros::Time last_seed_stamp_;  // image stamp of the last seed handed to the localizer
+  uint64_t seeds_received_ = 0;
 };
 
 }  // namespace tag_amcl

@@ -1,5 +1,5 @@
 #pragma once
-// Default topic and service names of tag_amcl_node (ROS amcl's names).
+// Default topic and service names of tag_amcl_node (ROS amcl's names, then ours).
 
 namespace tag_amcl {
 
@@ -12,5 +12,8 @@ constexpr char kParticleCloudTopic[] = "particlecloud";
 constexpr char kStatusTopic[] = "status";  // private: ~status
 constexpr char kGlobalLocalizationService[] = "global_localization";
 constexpr char kNoMotionUpdateService[] = "request_nomotion_update";
+// Ours.
+constexpr char kTagSeedTopic[] = "tag_seed";
+constexpr char kReseedService[] = "reseed_from_tags";  // private: ~reseed_from_tags
 
 }  // namespace tag_amcl

@@ -1,0 +1,24 @@
+# tag_localizer_node parameters (private namespace) for a C920 at 1280x720.
+# Load with <rosparam file="$(find tag_amcl)/config/tag_localizer.yaml" command="load"/>
+# and set ~tag_map to your tag map (config/tags/*.yaml).
+global_frame_id: map
+base_frame_id: base_link
+image_transport: raw       # raw | compressed (<image>/compressed)
+tf_timeout: 0.2            # s to wait for the camera mount at the image stamp
+
+# libapriltag detector (its own names and meanings).
+quad_decimate: 2.0
+quad_sigma: 0.0
+nthreads: 2
+refine_edges: true
+decode_sharpening: 0.25
+max_hamming: 0             # corrected bits accepted (0: none; 36h11 has 11-bit minimum distance)
+min_decision_margin: 20.0
+
+# Pose solution and gating (tags/tag_solver_params.h).
+max_range: 8.0             # m, tags farther away are not used
+min_baseline: 0.2          # m, pairs closer than this in the map are not used
+baseline_tolerance: 0.1    # m, observed vs map baseline of a pair
+inlier_distance: 0.1       # m, RANSAC inlier residual (three or more tags)
+max_reprojection_error: 2.0  # px RMS, worse tags are not trusted
+publish_markers: true

@@ -1,0 +1,56 @@
+#pragma once
+// A pose measured from AprilTags (tag_localizer_node's tag_seed) as the
+// localizer takes it: the robot pose in the map at the image stamp with its
+// covariance, and the odometry pose at that stamp, so the seed can be moved
+// to the time of the scan it is applied with.
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "tag_amcl/common/pose2.h"
+
+namespace tag_amcl {
+
+struct TagSeed {
+  Pose2 base_in_map;                                     // at the image stamp
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // (x, y, yaw)
+  Pose2 odom_at_stamp;                                   // base_link in odom at the image stamp
+};
+
+enum class SeedFusion {
+  kNone,      // while tracking, a consistent seed only confirms the estimate
+  kReweight,  // ... and multiplies particle weights by the seed's likelihood
+};
+bool ParseSeedFusion(const std::string& name, SeedFusion* fusion);
+std::string ToString(SeedFusion fusion);
+
+struct TagSeedParams {
+  bool use_tag_seeds = true;
+  // Particles drawn from the seed's Gaussian when it replaces the set: a
+  // fixed number, whatever the map's area.
+  int seed_particles = 500;
+  // Floors of the seed's standard deviations: a seed is never trusted more
+  // than this (tag position noise is not all in the model).
+  double seed_min_sigma_xy = 0.02;    // m
+  double seed_min_sigma_yaw = 0.0175; // rad (1 deg)
+  // A seed is consistent with the estimate while its squared Mahalanobis
+  // distance (seed and estimate covariances added) is at most this
+  // (chi-square, 3 dof, 99 %: 11.34).
+  double seed_consistency_chi2 = 11.34;
+  SeedFusion seed_fusion = SeedFusion::kNone;
+};
+
+std::vector<std::string> ValidateTagSeedParams(const TagSeedParams& params);
+
+// What the localizer did with a seed.
+enum class SeedOutcome {
+  kSeeded,        // it replaced the particle set
+  kConsistent,    // it agreed with the estimate (and was fused when seed_fusion is reweight)
+  kInconsistent,  // it disagreed with the estimate: kidnap evidence
+  kIgnored,       // use_tag_seeds is off, or the seed was not finite
+};
+std::string ToString(SeedOutcome outcome);
+
+}  // namespace tag_amcl
