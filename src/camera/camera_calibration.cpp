@@ -48,6 +48,14 @@ std::vector<double> ReadMatrix(const YAML::Node& root, const std::string& key, i
 
 }  // namespace
 
+int MaxDistortionCoefficients(const std::string& model) {
+  if (model == "plumb_bob") return 5;
+  if (model == "rational_polynomial") return 8;
+  if (model == "equidistant") return 4;
+  if (model == "none") return 0;
+  return -1;
+}
+
 std::vector<std::string> ValidateCameraCalibration(const CameraCalibration& c) {
   std::vector<std::string> errors;
   if (c.width <= 0 || c.height <= 0) {
@@ -58,12 +66,19 @@ std::vector<std::string> ValidateCameraCalibration(const CameraCalibration& c) {
   if (c.K(2, 0) != 0.0 || c.K(2, 1) != 0.0 || c.K(2, 2) != 1.0 || c.K(1, 0) != 0.0) {
     errors.push_back("camera_matrix must be upper triangular with K[2][2] = 1");
   }
-  if (c.distortion_model != "plumb_bob" && c.distortion_model != "none") {
-    errors.push_back("distortion_model '" + c.distortion_model + "' is not supported (plumb_bob or none)");
+  const int max_coefficients = MaxDistortionCoefficients(c.distortion_model);
+  if (max_coefficients < 0) {
+    errors.push_back("distortion_model '" + c.distortion_model +
+                     "' is not supported (plumb_bob, rational_polynomial, equidistant or none)");
+  } else if (c.D.size() > static_cast<size_t>(max_coefficients)) {
+    errors.push_back("distortion_coefficients has " + std::to_string(c.D.size()) + " numbers; " +
+                     c.distortion_model + " takes at most " + std::to_string(max_coefficients));
   }
-  if (c.D.size() > 5) {
-    errors.push_back("distortion_coefficients has " + std::to_string(c.D.size()) +
-                     " numbers; plumb_bob takes at most 5 (k1 k2 p1 p2 k3)");
+  for (double d : c.D) {
+    if (!std::isfinite(d)) {
+      errors.push_back("distortion_coefficients must be finite");
+      break;
+    }
   }
   return errors;
 }

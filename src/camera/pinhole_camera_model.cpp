@@ -16,6 +16,10 @@ PinholeCameraModel::PinholeCameraModel(const CameraCalibration& c)
       skew_(c.K(0, 1)) {
   const std::vector<std::string> errors = ValidateCameraCalibration(c);
   if (!errors.empty()) throw std::invalid_argument("camera calibration: " + errors.front());
+  if (c.distortion_model != "plumb_bob" && c.distortion_model != "none") {
+    throw std::invalid_argument("camera calibration: distortion_model '" + c.distortion_model +
+                                "' is not supported by the pinhole camera model (plumb_bob or none)");
+  }
   if (c.distortion_model == "plumb_bob") {
     const auto d = [&](size_t k) { return k < c.D.size() ? c.D[k] : 0.0; };
     k1_ = d(0);

@@ -14,12 +14,21 @@ struct CameraCalibration {
   int width = 0;
   int height = 0;
   std::string camera_name;
-  std::string distortion_model = "plumb_bob";  // plumb_bob (k1 k2 p1 p2 k3) | none
+  // ROS's names (sensor_msgs/distortion_models.h): plumb_bob (D = k1 k2 p1
+  // p2 k3), rational_polynomial (k1 k2 p1 p2 k3 k4 k5 k6, OpenCV's 8-term
+  // model), equidistant (k1 k2 k3 k4, OpenCV's fisheye model), none.
+  // Missing trailing coefficients are 0. The tag pose estimator takes all
+  // four; the simulator's PinholeCameraModel plumb_bob and none only.
+  std::string distortion_model = "plumb_bob";
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  std::vector<double> D;  // plumb_bob: k1, k2, p1, p2, k3 (missing ones are 0)
+  std::vector<double> D;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
 };
+
+// Most coefficients distortion_model takes (plumb_bob 5, rational_polynomial
+// 8, equidistant 4, none 0); -1 for a model this package does not know.
+int MaxDistortionCoefficients(const std::string& distortion_model);
 
 // Messages naming the field, the value and the rule.
 std::vector<std::string> ValidateCameraCalibration(const CameraCalibration& calibration);

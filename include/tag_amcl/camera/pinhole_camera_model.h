@@ -13,6 +13,8 @@ namespace tag_amcl {
 class PinholeCameraModel {
  public:
   PinholeCameraModel() = default;
+  // Throws std::invalid_argument for an invalid calibration or a distortion
+  // model other than plumb_bob and none.
   explicit PinholeCameraModel(const CameraCalibration& calibration);
 
   int width() const { return width_; }

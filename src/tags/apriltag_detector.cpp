@@ -1,0 +1,157 @@
+#include "tag_amcl/tags/apriltag_detector.h"
+
+#include <apriltag/apriltag.h>
+#include <apriltag/tag16h5.h>
+#include <apriltag/tag25h9.h>
+#include <apriltag/tag36h11.h>
+#include <apriltag/tagStandard41h12.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <tuple>
+
+#include "tag_amcl/common/format_number.h"
+#include "tag_amcl/tags/tag_map.h"
+
+namespace tag_amcl {
+namespace {
+
+struct FamilyFactory {
+  const char* name;
+  apriltag_family_t* (*create)();
+  void (*destroy)(apriltag_family_t*);
+};
+
+// Every family of KnownTagFamilies() (tag_map.h) needs a row here.
+const FamilyFactory kFactories[] = {
+    {"tag36h11", tag36h11_create, tag36h11_destroy},
+    {"tag25h9", tag25h9_create, tag25h9_destroy},
+    {"tag16h5", tag16h5_create, tag16h5_destroy},
+    {"tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy},
+};
+
+const FamilyFactory* FindFactory(const std::string& name) {
+  for (const FamilyFactory& f : kFactories) {
+    if (name == f.name) return &f;
+  }
+  return nullptr;
+}
+
+// libapriltag's coordinates put the centre of pixel (u, v) at (u + 0.5, v + 0.5)
+// (AprilRobotics/apriltag issue #121); ours at (u, v).
+constexpr double kApriltagPixelOffset = 0.5;
+
+}  // namespace
+
+std::vector<std::string> ValidateAprilTagDetectorParams(const AprilTagDetectorParams& p) {
+  std::vector<std::string> errors;
+  const std::string prefix = "detector.";
+  if (!IsKnownTagFamily(p.family) || FindFactory(p.family) == nullptr) {
+    std::string known;
+    for (const std::string& f : KnownTagFamilies()) known += (known.empty() ? "" : ", ") + f;
+    errors.push_back(prefix + "family ('" + p.family + "') must be one of " + known);
+  }
+  if (!std::isfinite(p.quad_decimate) || p.quad_decimate < 1.0) {
+    errors.push_back(prefix + "quad_decimate (" + FormatNumber(p.quad_decimate) + ") must be >= 1");
+  }
+  if (!std::isfinite(p.quad_sigma)) {
+    errors.push_back(prefix + "quad_sigma (" + FormatNumber(p.quad_sigma) + ") must be finite");
+  }
+  if (p.nthreads < 1) {
+    errors.push_back(prefix + "nthreads (" + std::to_string(p.nthreads) + ") must be >= 1");
+  }
+  if (!std::isfinite(p.decode_sharpening) || p.decode_sharpening < 0.0) {
+    errors.push_back(prefix + "decode_sharpening (" + FormatNumber(p.decode_sharpening) + ") must be >= 0");
+  }
+  if (p.max_hamming < 0 || p.max_hamming > 3) {
+    errors.push_back(prefix + "max_hamming (" + std::to_string(p.max_hamming) + ") must be in [0, 3]");
+  }
+  if (!std::isfinite(p.min_decision_margin) || p.min_decision_margin < 0.0) {
+    errors.push_back(prefix + "min_decision_margin (" + FormatNumber(p.min_decision_margin) +
+                     ") must be >= 0");
+  }
+  return errors;
+}
+
+struct AprilTagDetector::Impl {
+  AprilTagDetectorParams params;
+  const FamilyFactory* factory = nullptr;
+  // The detector borrows the family: the family must outlive it, so it is
+  // destroyed after the detector (~Impl).
+  apriltag_family_t* family = nullptr;
+  apriltag_detector_t* detector = nullptr;
+
+  ~Impl() {
+    if (detector) apriltag_detector_destroy(detector);
+    if (family) factory->destroy(family);
+  }
+};
+
+AprilTagDetector::AprilTagDetector(const AprilTagDetectorParams& params) : impl_(new Impl) {
+  const std::vector<std::string> errors = ValidateAprilTagDetectorParams(params);
+  if (!errors.empty()) {
+    std::string message = "AprilTagDetector:";
+    for (const std::string& e : errors) message += " " + e + ";";
+    message.pop_back();
+    throw std::invalid_argument(message);
+  }
+  impl_->params = params;
+  impl_->factory = FindFactory(params.family);
+  impl_->family = impl_->factory->create();
+  impl_->detector = apriltag_detector_create();
+  if (!impl_->family || !impl_->detector) throw std::runtime_error("AprilTagDetector: libapriltag allocation failed");
+  // Decoding tables are built for max_hamming corrected bits only: fewer
+  // bits, less memory and fewer false positives.
+  apriltag_detector_add_family_bits(impl_->detector, impl_->family, params.max_hamming);
+  apriltag_detector_t* td = impl_->detector;
+  td->quad_decimate = static_cast<float>(params.quad_decimate);
+  td->quad_sigma = static_cast<float>(params.quad_sigma);
+  td->nthreads = params.nthreads;
+  td->refine_edges = params.refine_edges;
+  td->decode_sharpening = params.decode_sharpening;
+}
+
+AprilTagDetector::~AprilTagDetector() = default;
+AprilTagDetector::AprilTagDetector(AprilTagDetector&&) noexcept = default;
+AprilTagDetector& AprilTagDetector::operator=(AprilTagDetector&&) noexcept = default;
+
+const AprilTagDetectorParams& AprilTagDetector::params() const { return impl_->params; }
+
+std::vector<TagDetection> AprilTagDetector::detect(const cv::Mat& gray8) {
+  if (!impl_) throw std::logic_error("AprilTagDetector::detect on a moved-from detector");
+  if (gray8.type() != CV_8UC1 || gray8.dims != 2) {
+    throw std::invalid_argument("AprilTagDetector::detect: image must be 8-bit single-channel (CV_8UC1), got type " +
+                                std::to_string(gray8.type()) + " with " + std::to_string(gray8.channels()) +
+                                " channel(s)");
+  }
+  std::vector<TagDetection> out;
+  if (gray8.empty()) return out;
+  // A view of the caller's pixels: libapriltag only reads them.
+  image_u8_t image{gray8.cols, gray8.rows, static_cast<int32_t>(gray8.step[0]), gray8.data};
+  zarray_t* detections = apriltag_detector_detect(impl_->detector, &image);
+  const AprilTagDetectorParams& p = impl_->params;
+  for (int k = 0; k < zarray_size(detections); ++k) {
+    apriltag_detection_t* d = nullptr;
+    zarray_get(detections, k, &d);
+    if (d->hamming > p.max_hamming || d->decision_margin < p.min_decision_margin) continue;
+    TagDetection t;
+    t.id = d->id;
+    t.family = p.family;
+    t.hamming = d->hamming;
+    t.decision_margin = d->decision_margin;
+    for (int c = 0; c < 4; ++c) {
+      t.corners[c] = Eigen::Vector2d(d->p[c][0] - kApriltagPixelOffset, d->p[c][1] - kApriltagPixelOffset);
+    }
+    t.center = Eigen::Vector2d(d->c[0] - kApriltagPixelOffset, d->c[1] - kApriltagPixelOffset);
+    out.push_back(t);
+  }
+  apriltag_detections_destroy(detections);
+  std::sort(out.begin(), out.end(), [](const TagDetection& a, const TagDetection& b) {
+    return std::tie(a.family, a.id, a.center.x(), a.center.y()) <
+           std::tie(b.family, b.id, b.center.x(), b.center.y());
+  });
+  return out;
+}
+
+}  // namespace tag_amcl
