@@ -17,3 +17,6 @@ float64 w_slow          # augmented-MCL averages (0 when recovery is off)
 float64 w_fast
 float64 last_seed_age   # s since the last tag seed, -1 if none
 uint64 update_count     # filter updates since start
+string reason           # why the state last changed ("seeded from tags", "particle spread ...", ...)
+float64 scan_fit        # fraction of the scored beams that fit the map at the estimate (last update)
+uint32 inconsistent_seeds  # tag seeds in a row that disagreed with the estimate

@@ -25,6 +25,7 @@ std::vector<std::string> ValidateLocalizerParams(const LocalizerParams& p) {
     errors.push_back("converged_sigma_xy and converged_sigma_yaw must be > 0");
   }
   for (auto& e : ValidateTagSeedParams(p.seeding)) errors.push_back(e);
+  for (auto& e : ValidateKidnapMonitorParams(p.kidnap)) errors.push_back(e);
   return errors;
 }
 
@@ -49,7 +50,8 @@ Localizer::Localizer(const LocalizerParams& params, std::shared_ptr<const Occupa
       field_(*map_, params.laser.likelihood_max_dist),
       motion_model_(CreateMotionModel(params.motion)),
       sensor_model_(CreateSensorModel(params.laser, *map_, field_)),
-      filter_(params.filter, *map_, &rng_) {
+      filter_(params.filter, *map_, &rng_),
+      kidnap_monitor_(params.kidnap) {
   beam_selection_ = params.laser.beams;
   beam_selection_.keep_max_range = sensor_model_->usesMaxRangeReadings();
 }
@@ -67,6 +69,8 @@ void Localizer::setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covaria
                      std::sqrt(covariance(1, 1)) <= params_.converged_sigma_xy &&
                      std::sqrt(covariance(2, 2)) <= params_.converged_sigma_yaw;
   state_ = tight ? LocalizationState::kTracking : LocalizationState::kConverging;
+  kidnap_monitor_.reset();
+  transition_reason_ = "pose given";
 }
 
 bool Localizer::globalLocalization() {
@@ -74,6 +78,8 @@ bool Localizer::globalLocalization() {
   has_odom_reference_ = false;
   resample_count_ = 0;
   state_ = LocalizationState::kGlobal;
+  kidnap_monitor_.reset();
+  transition_reason_ = "global localization";
   return true;
 }
 
@@ -88,6 +94,8 @@ void Localizer::reset() {
   has_pending_seed_ = false;
   reseed_requested_ = false;
   inconsistent_seeds_in_row_ = 0;
+  kidnap_monitor_.reset();
+  transition_reason_ = "reset";
 }
 
 void Localizer::submitTagSeed(const TagSeed& seed) {
@@ -95,7 +103,9 @@ void Localizer::submitTagSeed(const TagSeed& seed) {
   has_pending_seed_ = true;
 }
 
-SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, double* mahalanobis2) {
+SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, double stamp,
+                                 ScanUpdate* result) {
+  double* mahalanobis2 = &result->seed_mahalanobis2;
   const TagSeedParams& p = params_.seeding;
   if (!p.use_tag_seeds || !seed.base_in_map.isFinite() || !seed.odom_at_stamp.isFinite() ||
       !seed.covariance.allFinite()) {
@@ -112,9 +122,12 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
                        state_ == LocalizationState::kGlobal ||
                        state_ == LocalizationState::kKidnapped;
   if (replace) {
+    const LocalizationState before = state_;
     setPose(seed_now, covariance, p.seed_particles);
     reseed_requested_ = false;
     inconsistent_seeds_in_row_ = 0;
+    transition_reason_ = before == LocalizationState::kKidnapped ? "re-seeded from tags after the kidnap"
+                                                                 : "seeded from tags";
     return SeedOutcome::kSeeded;
   }
   const Pose2 estimate_now = poseAt(odom_pose);
@@ -124,6 +137,17 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
   *mahalanobis2 = d.dot(combined.ldlt().solve(d));
   if (!(*mahalanobis2 <= p.seed_consistency_chi2)) {
     ++inconsistent_seeds_in_row_;
+    // A filter locked onto a wrong pose has a small spread; disagreeing tags
+    // are the evidence variance cannot give.
+    if (params_.kidnap.enabled && inconsistent_seeds_in_row_ >= params_.kidnap.kidnap_seed_count) {
+      state_ = LocalizationState::kKidnapped;
+      kidnapped_since_ = stamp;
+      result->kidnap_declared = true;
+      transition_reason_ = std::to_string(inconsistent_seeds_in_row_) +
+                           " tag seeds in a row disagree with the estimate (squared Mahalanobis "
+                           "distance " + std::to_string(static_cast<int>(*mahalanobis2)) + " > " +
+                           std::to_string(static_cast<int>(p.seed_consistency_chi2)) + ")";
+    }
     return SeedOutcome::kInconsistent;
   }
   inconsistent_seeds_in_row_ = 0;
@@ -148,9 +172,17 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   if (has_pending_seed_) {
     has_pending_seed_ = false;
     result.seed_applied = true;
-    result.seed_outcome = applySeed(pending_seed_, odom_pose, &result.seed_mahalanobis2);
+    result.seed_outcome = applySeed(pending_seed_, odom_pose, scan.stamp, &result);
   }
   if (!initialized()) return result;
+  if (state_ == LocalizationState::kKidnapped && params_.kidnap.kidnap_fallback_timeout > 0.0 &&
+      scan.stamp - kidnapped_since_ > params_.kidnap.kidnap_fallback_timeout &&
+      globalLocalization()) {
+    result.fell_back_to_global = true;
+    transition_reason_ = "no tag seed within kidnap_fallback_timeout (" +
+                         std::to_string(params_.kidnap.kidnap_fallback_timeout) +
+                         " s) of the kidnap: uniform global localization";
+  }
 
   bool update = false;
   if (!has_odom_reference_) {
@@ -184,11 +216,41 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   // resampled set describes the same belief with added sampling noise (amcl
   // takes its estimate after resampling).
   updateEstimate(odom_pose);
+  if (weighed) result.scan_fit = scanFit();
   if (weighed && ++resample_count_ % params_.resample_interval == 0) {
     result.resampled = filter_.resample();
   }
   updateState();
+  if (weighed) monitorKidnap(scan.stamp, &result);
   return result;
+}
+
+double Localizer::scanFit() const {
+  int scored = 0, fit = 0;
+  for (size_t i = 0; i < beams_.size(); ++i) {
+    if (beams_.is_max_range[i]) continue;
+    double wx, wy;
+    estimate_.transformPoint(beams_.end_x[i], beams_.end_y[i], &wx, &wy);
+    ++scored;
+    if (field_.distanceAt(wx, wy) <= params_.kidnap.scan_fit_distance) ++fit;
+  }
+  return scored > 0 ? static_cast<double>(fit) / scored : 1.0;
+}
+
+void Localizer::monitorKidnap(double stamp, ScanUpdate* result) {
+  if (state_ != LocalizationState::kTracking) return;
+  const ParticleSpread spread = filter_.spread();
+  KidnapEvidence evidence;
+  evidence.sigma_x = spread.sigma_x;
+  evidence.sigma_y = spread.sigma_y;
+  evidence.scan_fit = result->scan_fit;
+  evidence.w_slow = filter_.wSlow();
+  evidence.w_fast = filter_.wFast();
+  if (!kidnap_monitor_.update(evidence)) return;
+  state_ = LocalizationState::kKidnapped;
+  kidnapped_since_ = stamp;
+  result->kidnap_declared = true;
+  transition_reason_ = kidnap_monitor_.reason();
 }
 
 void Localizer::updateEstimate(const Pose2& odom_pose) {
@@ -206,8 +268,11 @@ void Localizer::updateState() {
   if (s.sigma_x <= params_.converged_sigma_xy && s.sigma_y <= params_.converged_sigma_xy &&
       s.sigma_yaw <= params_.converged_sigma_yaw) {
     state_ = LocalizationState::kTracking;
+    transition_reason_ = "particle set converged";
+    kidnap_monitor_.reset();
   } else if (state_ == LocalizationState::kGlobal) {
     state_ = LocalizationState::kConverging;
+    transition_reason_ = "global localization narrowing";
   }
 }
 

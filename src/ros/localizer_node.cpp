@@ -253,6 +253,11 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   if (pending_seed_) submitPendingSeed();
   const ScanUpdate update = localizer_->processScan(odom_pose, scan);
   if (update.seed_applied) reportSeedOutcome(update);
+  if (update.filter_updated) last_scan_fit_ = update.scan_fit;
+  if (update.fell_back_to_global) {
+    ROS_WARN("tag_amcl: %s (%zu particles)", localizer_->transitionReason().c_str(),
+             localizer_->particles().size());
+  }
   if (update.filter_updated && update.used_beams == 0) {
     ROS_WARN_THROTTLE(5.0,
                       "tag_amcl: scan at %.3f has no usable range (%zu readings, all NaN, inf or "
@@ -300,7 +305,13 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   if (!localizer_) return;
   const LocalizationState state = localizer_->state();
   if (state != last_state_) {
-    ROS_INFO("tag_amcl: state %s -> %s", ToString(last_state_).c_str(), ToString(state).c_str());
+    if (state == LocalizationState::kKidnapped) {
+      ROS_WARN("tag_amcl: state %s -> %s: %s", ToString(last_state_).c_str(), ToString(state).c_str(),
+               localizer_->transitionReason().c_str());
+    } else {
+      ROS_INFO("tag_amcl: state %s -> %s: %s", ToString(last_state_).c_str(), ToString(state).c_str(),
+               localizer_->transitionReason().c_str());
+    }
     last_state_ = state;
   }
   tag_amcl::LocalizationStatus status;
@@ -319,6 +330,9 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   status.w_fast = localizer_->wFast();
   status.last_seed_age = last_seed_stamp_.isZero() ? -1.0 : std::max(0.0, (stamp - last_seed_stamp_).toSec());
   status.update_count = localizer_->updateCount();
+  status.reason = localizer_->transitionReason();
+  status.scan_fit = last_scan_fit_;
+  status.inconsistent_seeds = static_cast<uint32_t>(localizer_->inconsistentSeedsInRow());
   status_publisher_.publish(status);
 }
 

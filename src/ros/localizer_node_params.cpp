@@ -66,6 +66,17 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   r->get("converged_sigma_xy", &l.converged_sigma_xy);
   r->get("converged_sigma_yaw", &l.converged_sigma_yaw);
 
+  // Kidnap monitor.
+  KidnapMonitorParams& k = l.kidnap;
+  r->get("kidnap_detection", &k.enabled);
+  r->get("kidnap_persistence", &k.persistence);
+  r->get("kidnapped_sigma_xy", &k.kidnapped_sigma_xy);
+  r->get("kidnap_min_scan_fit", &k.min_scan_fit);
+  r->get("kidnap_scan_fit_distance", &k.scan_fit_distance);
+  r->get("kidnap_min_evidence_ratio", &k.min_evidence_ratio);
+  r->get("kidnap_seed_count", &k.kidnap_seed_count);
+  r->get("kidnap_fallback_timeout", &k.kidnap_fallback_timeout);
+
   // Tag seeds (tag_localizer_node's tag_seed).
   r->get("use_tag_seeds", &l.seeding.use_tag_seeds);
   r->get("seed_particles", &l.seeding.seed_particles);

@@ -83,6 +83,7 @@ bool ToCoreScan(const sensor_msgs::LaserScan& msg, const geometry_msgs::Transfor
   if (!(std::fabs(z_axis.z()) >= 0.9)) return false;
   const bool upside_down = z_axis.z() < 0.0;
 
+  out->stamp = msg.header.stamp.toSec();
   out->ranges = msg.ranges;
   out->range_min = msg.range_min;
   out->range_max = msg.range_max;

@@ -11,6 +11,7 @@
 namespace tag_amcl {
 
 struct LaserScan {
+  double stamp = 0.0;            // s, time of the scan (the kidnap monitor's clock)
   std::vector<float> ranges;     // m; NaN/inf/out-of-range allowed, filtered later
   double angle_min = 0.0;        // rad, bearing of ranges[0]
   double angle_increment = 0.0;  // rad between consecutive beams (may be < 0)

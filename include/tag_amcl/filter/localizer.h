@@ -17,6 +17,7 @@
 
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/common/random.h"
+#include "tag_amcl/filter/kidnap_monitor.h"
 #include "tag_amcl/filter/localization_state.h"
 #include "tag_amcl/filter/motion_model.h"
 #include "tag_amcl/filter/particle_filter.h"
@@ -39,6 +40,7 @@ struct LocalizerParams {
   double converged_sigma_xy = 0.25;   // m
   double converged_sigma_yaw = 0.15;  // rad
   TagSeedParams seeding;
+  KidnapMonitorParams kidnap;
 };
 
 std::vector<std::string> ValidateLocalizerParams(const LocalizerParams& params);
@@ -51,6 +53,9 @@ struct ScanUpdate {
   bool seed_applied = false;    // a queued tag seed was applied before the update
   SeedOutcome seed_outcome = SeedOutcome::kIgnored;
   double seed_mahalanobis2 = 0.0;  // squared distance of the seed from the estimate (not when seeded)
+  double scan_fit = 0.0;        // fraction of the scored beams that fit the map at the estimate
+  bool kidnap_declared = false;     // the state became KIDNAPPED on this scan
+  bool fell_back_to_global = false; // KIDNAPPED too long without a tag seed: global localization
 };
 
 class Localizer {
@@ -84,6 +89,8 @@ class Localizer {
   // Seeds in a row that disagreed with the estimate (0 after a consistent one
   // or a re-seed): the kidnap monitor's evidence.
   int inconsistentSeedsInRow() const { return inconsistent_seeds_in_row_; }
+  // Why the state last changed, in words ("" before the first change).
+  const std::string& transitionReason() const { return transition_reason_; }
 
   // `odom_pose` is base_link in odom at the scan's stamp.
   ScanUpdate processScan(const Pose2& odom_pose, const LaserScan& scan);
@@ -113,7 +120,10 @@ class Localizer {
  private:
   void updateEstimate(const Pose2& odom_pose);
   void updateState();
-  SeedOutcome applySeed(const TagSeed& seed, const Pose2& odom_pose, double* mahalanobis2);
+  SeedOutcome applySeed(const TagSeed& seed, const Pose2& odom_pose, double stamp,
+                        ScanUpdate* result);
+  double scanFit() const;
+  void monitorKidnap(double stamp, ScanUpdate* result);
   void reweightBySeed(const Pose2& seed, const Eigen::Matrix3d& covariance);
 
   const LocalizerParams params_;
@@ -141,6 +151,10 @@ class Localizer {
   TagSeed pending_seed_;
   bool reseed_requested_ = false;
   int inconsistent_seeds_in_row_ = 0;
+
+  KidnapMonitor kidnap_monitor_;
+  double kidnapped_since_ = 0.0;  // scan stamp at which KIDNAPPED was declared
+  std::string transition_reason_;
 };
 
 }  // namespace tag_amcl
