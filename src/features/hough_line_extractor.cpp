@@ -1,0 +1,199 @@
+#include "tag_amcl/features/hough_line_extractor.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <stdexcept>
+
+#include "tag_amcl/features/line_fit.h"
+
+#include "tag_amcl/common/format_number.h"
+
+namespace tag_amcl {
+namespace {
+
+std::string Num(double v) { return FormatNumber(v); }
+
+// A Hough cell that yielded nothing: never a peak again, whatever is voted.
+constexpr int kSuppressed = INT_MIN / 2;
+
+}  // namespace
+
+std::vector<std::string> ValidateHoughLineExtractorParams(const HoughLineExtractorParams& p,
+                                                          const std::string& prefix) {
+  std::vector<std::string> errors;
+  auto positive = [&](const char* name, double v) {
+    if (!(v > 0.0)) errors.push_back(prefix + name + " (" + Num(v) + ") must be > 0");
+  };
+  positive("angle_resolution", p.angle_resolution);
+  positive("rho_resolution", p.rho_resolution);
+  positive("inlier_distance", p.inlier_distance);
+  positive("split_gap_min", p.split_gap_min);
+  positive("split_gap_samples", p.split_gap_samples);
+  if (!(p.angle_resolution <= 0.2)) {
+    errors.push_back(prefix + "angle_resolution (" + Num(p.angle_resolution) + ") must be <= 0.2 rad");
+  }
+  if (!(p.min_facing_cos >= 0.0 && p.min_facing_cos < 1.0)) {
+    errors.push_back(prefix + "min_facing_cos (" + Num(p.min_facing_cos) + ") must be in [0, 1)");
+  }
+  if (p.min_votes < 2) errors.push_back(prefix + "min_votes (" + Num(p.min_votes) + ") must be >= 2");
+  if (p.min_points < 2) errors.push_back(prefix + "min_points (" + Num(p.min_points) + ") must be >= 2");
+  if (!(p.min_length >= 0.0)) errors.push_back(prefix + "min_length (" + Num(p.min_length) + ") must be >= 0");
+  if (!(p.sigma_floor >= 0.0)) errors.push_back(prefix + "sigma_floor (" + Num(p.sigma_floor) + ") must be >= 0");
+  if (p.max_lines < 1) errors.push_back(prefix + "max_lines (" + Num(p.max_lines) + ") must be >= 1");
+  return errors;
+}
+
+HoughLineExtractor::HoughLineExtractor(const HoughLineExtractorParams& params) : params_(params) {
+  const std::vector<std::string> errors = ValidateHoughLineExtractorParams(params);
+  if (!errors.empty()) {
+    std::string all;
+    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
+    throw std::invalid_argument(all);
+  }
+  n_theta_ = static_cast<int>(std::ceil(2.0 * M_PI / params_.angle_resolution));
+  cos_.resize(n_theta_);
+  sin_.resize(n_theta_);
+  for (int k = 0; k < n_theta_; ++k) {
+    const double theta = k * 2.0 * M_PI / n_theta_;
+    cos_[k] = std::cos(theta);
+    sin_[k] = std::sin(theta);
+  }
+}
+
+void HoughLineExtractor::vote(int i, int sign) {
+  const LinePointSet& p = *points_;
+  const double px = p.x[i] - origin_x_, py = p.y[i] - origin_y_;
+  // Normals the point faces: within acos(min_facing_cos) of its facing.
+  const double step = 2.0 * M_PI / n_theta_;
+  const double facing = std::atan2(p.facing_y[i], p.facing_x[i]);
+  const double half = std::acos(params_.min_facing_cos);
+  const int k0 = static_cast<int>(std::ceil((facing - half) / step));
+  const int k1 = static_cast<int>(std::floor((facing + half) / step));
+  const double inv_res = 1.0 / params_.rho_resolution;
+  for (int kk = k0; kk <= k1; ++kk) {
+    const int k = ((kk % n_theta_) + n_theta_) % n_theta_;
+    const double rho = px * cos_[k] + py * sin_[k];
+    const int b = static_cast<int>((rho - rho_min_) * inv_res);
+    if (b < 0 || b >= n_rho_) continue;
+    accumulator_[static_cast<size_t>(k) * n_rho_ + b] += sign;
+  }
+}
+
+void HoughLineExtractor::gather(double nx, double ny, double c, double distance,
+                                std::vector<int>* out) const {
+  out->clear();
+  const LinePointSet& p = *points_;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!active_[i]) continue;
+    if (p.facing_x[i] * nx + p.facing_y[i] * ny <= params_.min_facing_cos) continue;
+    if (std::fabs(p.x[i] * nx + p.y[i] * ny - c) <= distance) out->push_back(static_cast<int>(i));
+  }
+}
+
+void HoughLineExtractor::extract(const LinePointSet& points, std::vector<LineSegment>* lines,
+                                 std::vector<std::vector<int>>* inliers) {
+  lines->clear();
+  if (inliers) inliers->clear();
+  const size_t n = points.size();
+  if (n < static_cast<size_t>(params_.min_points)) return;
+  points_ = &points;
+
+  // Accumulator centred on the points' bounding box.
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (size_t i = 0; i < n; ++i) {
+    x0 = std::min(x0, points.x[i]);
+    x1 = std::max(x1, points.x[i]);
+    y0 = std::min(y0, points.y[i]);
+    y1 = std::max(y1, points.y[i]);
+  }
+  origin_x_ = 0.5 * (x0 + x1);
+  origin_y_ = 0.5 * (y0 + y1);
+  const double radius = 0.5 * std::hypot(x1 - x0, y1 - y0) + params_.rho_resolution;
+  rho_min_ = -radius;
+  n_rho_ = static_cast<int>(std::ceil(2.0 * radius / params_.rho_resolution)) + 1;
+  accumulator_.assign(static_cast<size_t>(n_theta_) * n_rho_, 0);
+  active_.assign(n, 1);
+  for (size_t i = 0; i < n; ++i) vote(static_cast<int>(i), +1);
+
+  const size_t cells = accumulator_.size();
+  while (static_cast<int>(lines->size()) < params_.max_lines) {
+    // Strongest cell (a plain max loop the compiler vectorises).
+    int best = INT_MIN;
+    for (size_t q = 0; q < cells; ++q) best = std::max(best, accumulator_[q]);
+    if (best < params_.min_votes) break;
+    const size_t peak = std::find(accumulator_.begin(), accumulator_.end(), best) - accumulator_.begin();
+    const int k = static_cast<int>(peak / n_rho_);
+    const int b = static_cast<int>(peak % n_rho_);
+    const double rho = rho_min_ + (b + 0.5) * params_.rho_resolution;
+    double nx = cos_[k], ny = sin_[k];
+    double c = rho + origin_x_ * nx + origin_y_ * ny;
+
+    // Refine: regression on the points near the candidate, twice.
+    gather(nx, ny, c, params_.rho_resolution + params_.inlier_distance, &candidates_);
+    LineSegment fit;
+    bool ok = FitLine(points, candidates_.data(), static_cast<int>(candidates_.size()),
+                      params_.sigma_floor, &fit);
+    for (int pass = 0; ok && pass < 2; ++pass) {
+      nx = std::cos(fit.alpha);
+      ny = std::sin(fit.alpha);
+      c = fit.c;
+      gather(nx, ny, c, params_.inlier_distance, &refined_);
+      ok = FitLine(points, refined_.data(), static_cast<int>(refined_.size()), params_.sigma_floor, &fit);
+    }
+    if (!ok || refined_.empty()) {
+      accumulator_[peak] = kSuppressed;
+      continue;
+    }
+
+    // Split along the line where the gap is larger than the sampling explains.
+    const double dx = -ny, dy = nx;
+    along_.clear();
+    for (int i : refined_) along_.emplace_back(points.x[i] * dx + points.y[i] * dy, i);
+    std::sort(along_.begin(), along_.end());
+    auto allowed_gap = [&](int i) {
+      const double incidence = std::max(std::fabs(points.facing_x[i] * nx + points.facing_y[i] * ny), 0.2);
+      return std::max(params_.split_gap_min, params_.split_gap_samples * points.spacing[i] / incidence);
+    };
+    size_t first = 0;
+    for (size_t q = 1; q <= along_.size(); ++q) {
+      const bool end_here =
+          q == along_.size() ||
+          along_[q].first - along_[q - 1].first >
+              std::max(allowed_gap(along_[q].second), allowed_gap(along_[q - 1].second));
+      if (!end_here) continue;
+      const int count = static_cast<int>(q - first);
+      if (count >= params_.min_points && static_cast<int>(lines->size()) < params_.max_lines) {
+        segment_.clear();
+        for (size_t s = first; s < q; ++s) segment_.push_back(along_[s].second);
+        LineSegment piece;
+        const bool fitted = FitLine(points, segment_.data(), count, params_.sigma_floor, &piece);
+        if (fitted && params_.extend_ends) {
+          const Eigen::Vector2d d = piece.direction();
+          auto half_spacing = [&](int i) {
+            const double incidence =
+                std::max(std::fabs(points.facing_x[i] * piece.normal().x() + points.facing_y[i] * piece.normal().y()), 0.2);
+            return 0.5 * points.spacing[i] / incidence;
+          };
+          piece.start -= half_spacing(along_[first].second) * d;
+          piece.end += half_spacing(along_[q - 1].second) * d;
+        }
+        if (fitted && piece.length() >= params_.min_length) {
+          lines->push_back(piece);
+          if (inliers) inliers->push_back(segment_);
+        }
+      }
+      first = q;
+    }
+    // The inliers (kept or not) are explained by this line: out of the vote.
+    for (int i : refined_) {
+      active_[i] = 0;
+      vote(i, -1);
+    }
+    // A peak its own fit did not explain (scattered votes) is not tried again.
+    if (accumulator_[peak] >= best) accumulator_[peak] = kSuppressed;
+  }
+  points_ = nullptr;
+}
+
+}  // namespace tag_amcl

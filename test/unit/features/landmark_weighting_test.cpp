@@ -1,0 +1,229 @@
+// Eq. 3 in log space: the Gaussian product for a line and a point checked
+// against a hand computation, the gate, orientation-aware association, the
+// weights applied to a particle set, and on a simulated scan the true pose
+// scoring best.
+
+#include "tag_amcl/features/landmark_weighting.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "feature_test_scenes.h"
+#include "tag_amcl/features/feature_map_builder.h"
+#include "tag_amcl/features/hough_line_extractor.h"
+#include "testing/scan_simulator.h"
+#include "testing/worlds.h"
+
+namespace tag_amcl {
+namespace {
+
+// A 20 m x 10 m grid with the wall y = 2 seen from below (normal +y) and a point on it.
+FeatureMap OneWallMap() {
+  FeatureGrid grid;
+  grid.origin = Pose2(-5.0, -5.0, 0.0);
+  grid.cell_size = 0.5;
+  grid.width = 40;
+  grid.height = 20;
+  LineSegment wall;
+  wall.alpha = M_PI / 2;
+  wall.c = 2.0;
+  wall.start = Eigen::Vector2d(0.0, 2.0);
+  wall.end = Eigen::Vector2d(10.0, 2.0);
+  return FeatureMap(grid, {wall}, {{Eigen::Vector2d(3.0, 2.0), MapPointKind::kVerticalEdge}});
+}
+
+// What a robot at `pose` measures of OneWallMap, with errors added.
+LandmarkObservation Measure(const Pose2& pose, double d_alpha, double d_c, const Eigen::Vector2d& d_point) {
+  LandmarkObservation obs;
+  LineSegment l;
+  l.alpha = NormalizeAngle(M_PI / 2 - pose.yaw + d_alpha);
+  l.c = 2.0 - pose.y + d_c;  // c_k - (x cos(pi/2) + y sin(pi/2))
+  // A 3 m stretch of the wall in front of the robot, in base_link.
+  const Pose2 inv = pose.inverse();
+  inv.transformPoint(pose.x - 1.0, 2.0, &l.start.x(), &l.start.y());
+  inv.transformPoint(pose.x + 2.0, 2.0, &l.end.x(), &l.end.y());
+  l.var_alpha = 1e-4;
+  l.var_c = 4e-4;
+  obs.lines.push_back(l);
+  PointLandmark p;
+  inv.transformPoint(3.0, 2.0, &p.position.x(), &p.position.y());
+  p.position += d_point;
+  p.covariance << 1e-4, 0.0, 0.0, 2e-4;
+  p.confidence = 0.9;
+  obs.points.push_back(p);
+  return obs;
+}
+
+double LogNormal(double delta, double variance) {
+  return -0.5 * delta * delta / variance - 0.5 * std::log(2.0 * M_PI * variance);
+}
+
+TEST(LandmarkWeightingTest, GaussianProductEqualsHandComputation) {
+  const FeatureMap map = OneWallMap();
+  LandmarkWeightingParams params;
+  LandmarkWeighting weighting(params, map);
+  const Pose2 truth(1.0, 0.5, 0.2);
+  const LandmarkObservation obs = Measure(truth, 0.01, 0.03, {0.02, -0.01});
+  ASSERT_EQ(weighting.prepare(obs), 2);
+  std::vector<FeatureAssociation> associations;
+  const double ll = weighting.logLikelihood(truth, &associations);
+  // Eq. 3: prod_s exp(-d_s^2 / (2 s_s^2)) / (s_s sqrt(2 pi)), s_s^2 = measured + map variance.
+  const double sa2 = 1e-4 + params.sigma_alpha * params.sigma_alpha;
+  const double sc2 = 4e-4 + params.sigma_c * params.sigma_c;
+  const double sp2 = params.sigma_point * params.sigma_point;
+  const double by_hand = LogNormal(0.01, sa2) + LogNormal(0.03, sc2) + LogNormal(0.02, 1e-4 + sp2) +
+                         LogNormal(-0.01, 2e-4 + sp2);
+  EXPECT_NEAR(ll, by_hand, 1e-12);
+  // The product itself, not only its logarithm.
+  const double w_by_hand = std::exp(-0.01 * 0.01 / (2 * sa2)) / std::sqrt(2 * M_PI * sa2) *
+                           std::exp(-0.03 * 0.03 / (2 * sc2)) / std::sqrt(2 * M_PI * sc2) *
+                           std::exp(-0.02 * 0.02 / (2 * (1e-4 + sp2))) / std::sqrt(2 * M_PI * (1e-4 + sp2)) *
+                           std::exp(-0.01 * 0.01 / (2 * (2e-4 + sp2))) / std::sqrt(2 * M_PI * (2e-4 + sp2));
+  EXPECT_NEAR(std::exp(ll), w_by_hand, 1e-12 * w_by_hand);
+  ASSERT_EQ(associations.size(), 2u);
+  EXPECT_TRUE(associations[0].is_line);
+  EXPECT_EQ(associations[0].map_feature, 0);
+  EXPECT_FALSE(associations[1].is_line);
+  EXPECT_EQ(associations[1].map_feature, 0);
+
+  // The particle set gets the same numbers.
+  ParticleSet particles(3);
+  particles.resize(3);
+  particles.setPose(0, truth);
+  particles.setPose(1, Pose2(1.3, 0.52, 0.21));   // slid along the wall: the point disagrees
+  particles.setPose(2, Pose2(1.0, 0.5, 0.5));     // turned: the line disagrees
+  double ll_set[3];
+  weighting.computeLogLikelihood(particles, ll_set);
+  EXPECT_NEAR(ll_set[0], by_hand, 1e-12);
+  EXPECT_NEAR(ll_set[1], weighting.logLikelihood(particles.pose(1)), 1e-12);
+  EXPECT_LT(ll_set[1], ll_set[0]);
+  EXPECT_LT(ll_set[2], ll_set[0]);
+}
+
+TEST(LandmarkWeightingTest, UnexplainedFeaturesScoreAtTheGate) {
+  const FeatureMap map = OneWallMap();
+  LandmarkWeightingParams params;
+  LandmarkWeighting weighting(params, map);
+  const LandmarkObservation obs = Measure(Pose2(1.0, 0.5, 0.2), 0.0, 0.0, {0, 0});
+  weighting.prepare(obs);
+  std::vector<FeatureAssociation> associations;
+  // Far from the wall (and outside the grid): nothing within the gate.
+  for (const Pose2& far : {Pose2(1.0, -3.0, 0.2), Pose2(40.0, 0.0, 0.0)}) {
+    const double ll = weighting.logLikelihood(far, &associations);
+    const double sa2 = 1e-4 + params.sigma_alpha * params.sigma_alpha;
+    const double sc2 = 4e-4 + params.sigma_c * params.sigma_c;
+    const double sp2 = params.sigma_point * params.sigma_point;
+    const double expected = -0.5 * params.gate_chi2 - std::log(2 * M_PI * std::sqrt(sa2 * sc2)) -
+                            0.5 * params.gate_chi2 - std::log(2 * M_PI * std::sqrt((1e-4 + sp2) * (2e-4 + sp2)));
+    EXPECT_NEAR(ll, expected, 1e-12);
+    for (const FeatureAssociation& a : associations) {
+      EXPECT_EQ(a.map_feature, -1);
+      EXPECT_DOUBLE_EQ(a.mahalanobis2, params.gate_chi2);
+    }
+  }
+}
+
+TEST(LandmarkWeightingTest, LinesMatchOnlyTheFaceTheyAreSeenFrom) {
+  // Both faces of a thin wall at y = 2 / 2.05; the robot below sees the lower face.
+  FeatureGrid grid{Pose2(-5, -5, 0), 0.5, 40, 20, 1};
+  LineSegment lower, upper;
+  lower.alpha = M_PI / 2;
+  lower.c = 2.0;
+  lower.start = {0, 2};
+  lower.end = {10, 2};
+  upper.alpha = -M_PI / 2;
+  upper.c = -2.05;
+  upper.start = {10, 2.05};
+  upper.end = {0, 2.05};
+  const FeatureMap map(grid, {upper, lower}, {});
+  LandmarkWeighting weighting(LandmarkWeightingParams{}, map);
+  LandmarkObservation obs = Measure(Pose2(1.0, 0.5, 0.0), 0.0, 0.0, {0, 0});
+  obs.points.clear();
+  weighting.prepare(obs);
+  std::vector<FeatureAssociation> associations;
+  weighting.logLikelihood(Pose2(1.0, 0.5, 0.0), &associations);
+  ASSERT_EQ(associations.size(), 1u);
+  EXPECT_EQ(associations[0].map_feature, 1);
+  // Seen from above (a particle on the other side) the same measurement matches the upper face.
+  LandmarkObservation from_above = obs;
+  from_above.lines[0].alpha = -M_PI / 2;
+  from_above.lines[0].c = 0.5;
+  from_above.lines[0].start = {2.0, -0.5};
+  from_above.lines[0].end = {-1.0, -0.5};
+  weighting.prepare(from_above);
+  weighting.logLikelihood(Pose2(1.0, 2.55, 0.0), &associations);
+  EXPECT_EQ(associations[0].map_feature, 0);
+}
+
+TEST(LandmarkWeightingTest, ReweightMultipliesAndNormalises) {
+  const FeatureMap map = OneWallMap();
+  LandmarkWeighting weighting(LandmarkWeightingParams{}, map);
+  const LandmarkObservation obs = Measure(Pose2(1.0, 0.5, 0.2), 0.0, 0.0, {0, 0});
+  ParticleSet particles(2);
+  particles.resize(2);
+  particles.setPose(0, Pose2(1.0, 0.5, 0.2));
+  particles.setPose(1, Pose2(1.0, 0.55, 0.2));
+  particles.weight()[0] = 0.25;
+  particles.weight()[1] = 0.75;
+  weighting.prepare(obs);
+  const double ratio = std::exp(weighting.logLikelihood(particles.pose(1)) - weighting.logLikelihood(particles.pose(0)));
+  ASSERT_TRUE(weighting.reweight(obs, &particles));
+  EXPECT_NEAR(particles.weight()[0] + particles.weight()[1], 1.0, 1e-12);
+  EXPECT_NEAR(particles.weight()[1] / particles.weight()[0], 3.0 * ratio, 1e-9);
+  // Nothing usable: weights untouched.
+  LandmarkObservation empty;
+  EXPECT_FALSE(weighting.reweight(empty, &particles));
+}
+
+TEST(LandmarkWeightingTest, TruePoseScoresBestOnASimulatedScan) {
+  const OccupancyMap occupancy = testing::RoomMap();
+  const FeatureMap map = BuildFeatureMap(occupancy, FeatureMapBuildParams{});
+  const Pose2 truth(3.3, 2.1, 0.4);
+  testing::ScanGeometry geometry;  // exact ray casting
+  geometry.angle_min = -0.75 * M_PI;
+  geometry.angle_increment = M_PI / 360;
+  geometry.beam_count = 541;
+  geometry.laser_in_base = Pose2(0.12, 0.0, 0.0);
+  const LaserScan scan = testing::SimulateScan(occupancy, truth, geometry);
+  LinePointSet points;
+  ScanToLinePoints(scan, ScanPointParams{}, &points);
+  HoughLineExtractor extractor(HoughLineExtractorParams{});
+  LandmarkObservation obs;
+  extractor.extract(points, &obs.lines);
+  ASSERT_GE(obs.lines.size(), 4u);
+  LandmarkWeighting weighting(LandmarkWeightingParams{}, map);
+  ASSERT_GT(weighting.prepare(obs), 3);
+  Pose2 best;
+  double best_ll = -INFINITY;
+  for (double dx = -0.2; dx <= 0.2001; dx += 0.02) {
+    for (double dy = -0.2; dy <= 0.2001; dy += 0.02) {
+      for (double da = -0.05; da <= 0.0501; da += 0.005) {
+        const Pose2 p(truth.x + dx, truth.y + dy, truth.yaw + da);
+        const double ll = weighting.logLikelihood(p);
+        if (ll > best_ll) {
+          best_ll = ll;
+          best = p;
+        }
+      }
+    }
+  }
+  EXPECT_NEAR(best.x, truth.x, 0.021);
+  EXPECT_NEAR(best.y, truth.y, 0.021);
+  EXPECT_NEAR(AngleDiff(best.yaw, truth.yaw), 0.0, 0.0051);
+}
+
+TEST(LandmarkWeightingTest, BadParametersAreNamed) {
+  LandmarkWeightingParams p;
+  p.sigma_c = 0.0;
+  p.max_points = -1;
+  const std::vector<std::string> errors = ValidateLandmarkWeightingParams(p);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0], "weighting.sigma_c (0) must be > 0");
+  EXPECT_EQ(errors[1], "weighting.max_points (-1) must be >= 0");
+}
+
+}  // namespace
+}  // namespace tag_amcl
+
+#include "testing/gtest_main.h"
