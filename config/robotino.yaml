@@ -27,7 +27,10 @@ resample_interval: 1
 recovery_alpha_slow: 0.0
 recovery_alpha_fast: 0.0
 
-laser_model_type: likelihood_field
+# likelihood_field_prob: the log-sum of the beam likelihoods. Sharper than
+# amcl's likelihood_field (1 + sum p^3), which on the simulated factory let the
+# Robotino's strafing yaw drift pull the estimate 0.13 m ahead (prob: 0.03 m).
+laser_model_type: likelihood_field_prob
 laser_max_beams: 90
 laser_min_range: 0.1
 laser_max_range: -1.0     # the scan's own range_max

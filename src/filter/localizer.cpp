@@ -1,5 +1,7 @@
 #include "tag_amcl/filter/localizer.h"
 
+#include "tag_amcl/common/format_number.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
@@ -124,6 +126,7 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
   if (replace) {
     const LocalizationState before = state_;
     setPose(seed_now, covariance, p.seed_particles);
+    filter_.setParticleCeiling(p.seed_particles);
     reseed_requested_ = false;
     inconsistent_seeds_in_row_ = 0;
     transition_reason_ = before == LocalizationState::kKidnapped ? "re-seeded from tags after the kidnap"
@@ -180,7 +183,7 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
       globalLocalization()) {
     result.fell_back_to_global = true;
     transition_reason_ = "no tag seed within kidnap_fallback_timeout (" +
-                         std::to_string(params_.kidnap.kidnap_fallback_timeout) +
+                         FormatNumber(params_.kidnap.kidnap_fallback_timeout) +
                          " s) of the kidnap: uniform global localization";
   }
 
@@ -220,7 +223,8 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   if (weighed && ++resample_count_ % params_.resample_interval == 0) {
     result.resampled = filter_.resample();
   }
-  updateState();
+  // The fallback's GLOBAL state is published once before the set narrows.
+  if (!result.fell_back_to_global) updateState();
   if (weighed) monitorKidnap(scan.stamp, &result);
   return result;
 }

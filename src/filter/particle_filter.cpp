@@ -60,6 +60,7 @@ ParticleFilter::ParticleFilter(const ParticleFilterParams& params, const Occupan
 
 void ParticleFilter::initGaussian(const Pose2& mean, const Eigen::Matrix3d& covariance, int n) {
   const int count = n > 0 ? n : params_.max_particles;
+  particle_ceiling_ = 0;
   particles_.resize(count);
   // Square root through the eigen decomposition (as amcl's pf_pdf_gaussian):
   // copes with zero or slightly negative variances on an axis.
@@ -77,6 +78,7 @@ void ParticleFilter::initGaussian(const Pose2& mean, const Eigen::Matrix3d& cova
 
 bool ParticleFilter::initUniform() {
   if (free_space_.size() == 0) return false;
+  particle_ceiling_ = 0;
   particles_.resize(params_.max_particles);
   for (size_t i = 0; i < particles_.size(); ++i) particles_.setPose(i, free_space_.sample(rng_));
   particles_.setUniformWeights();
@@ -148,18 +150,21 @@ bool ParticleFilter::resample() {
   // take the bound for that many bins, and resample again at that size while
   // the bound still moves (at most three passes, each O(N)).
   const double offset = rng_->uniform();
+  const int max_particles = particle_ceiling_ > 0 ? std::min(particle_ceiling_, params_.max_particles)
+                                                  : params_.max_particles;
+  const int min_particles = std::min(params_.min_particles, max_particles);
   size_t target = n;
-  if (params_.min_particles == params_.max_particles) {
+  if (min_particles == max_particles) {
     // Fixed size: the bound is clamped to it anyway, so skip the bin count.
-    target = static_cast<size_t>(params_.max_particles);
+    target = static_cast<size_t>(max_particles);
     SystematicResample(particles_, target, offset, &scratch_);
   }
-  for (int pass = 0; pass < 3 && params_.min_particles != params_.max_particles; ++pass) {
+  for (int pass = 0; pass < 3 && min_particles != max_particles; ++pass) {
     SystematicResample(particles_, target, offset, &scratch_);
     bins_.reset(target);
     for (size_t i = 0; i < target; ++i) bins_.insert(scratch_.x()[i], scratch_.y()[i], scratch_.yaw()[i]);
     const size_t bound = static_cast<size_t>(KldSampleBound(
-        bins_.count(), params_.kld_err, params_.kld_z, params_.min_particles, params_.max_particles));
+        bins_.count(), params_.kld_err, params_.kld_z, min_particles, max_particles));
     if (bound == target) break;
     // Shrinking never needs a recount: fewer samples cannot occupy more bins.
     if (bound < target) {

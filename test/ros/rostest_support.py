@@ -573,3 +573,52 @@ def wait_for_subscriber(node_name, topic, timeout=20.0):
         return any(t == topic and ("/" + node_name.lstrip("/")) in nodes for t, nodes in subscribers)
 
     return wait_until(subscribed, timeout, period=0.05)
+
+
+# --- simulated bags --------------------------------------------------------------------
+
+SCENARIO_START_TIME = 1000.0  # s, start_time of every scenario in scenarios/
+
+
+def write_sim_bag(scenario, path, camera_rate, duration=None, timeout=300):
+    """Writes scenarios/<scenario>.yaml as a bag (no omnicamera) with tag_amcl_sim_bag."""
+    command = [node_executable("tag_amcl_sim_bag"), "--scenario",
+               os.path.join(package_source_dir(), "scenarios", scenario + ".yaml"),
+               "--output", path, "--camera-rate", str(camera_rate), "--no-omnicam"]
+    if duration is not None:
+        command += ["--duration", str(duration)]
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL, timeout=timeout)
+
+
+def subscriber_count(topic, caller="/rostest_support"):
+    import rosgraph
+    _, subscribers, _ = rosgraph.Master(caller).getSystemState()
+    for name, nodes in subscribers:
+        if name == topic:
+            return len(nodes)
+    return 0
+
+
+def play_bag(path, rate=1.0, timeout=600):
+    """rosbag play --clock of the whole bag; raises on failure."""
+    play = subprocess.run(["rosbag", "play", "--clock", "-q", "-r", str(rate), path],
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=timeout)
+    if play.returncode != 0:
+        raise RuntimeError("rosbag play failed: " + play.stderr.decode())
+
+
+def truth_at(truth_log, stamp):
+    """(x, y, yaw) of the ground-truth message with exactly this stamp, or None."""
+    key = stamp_key(stamp)
+    for msg in truth_log.since(0):
+        if stamp_key(msg.header.stamp) == key:
+            return (msg.pose.pose.position.x, msg.pose.pose.position.y,
+                    yaw_of(msg.pose.pose.orientation))
+    return None
+
+
+def pose_error(pose_msg, truth):
+    """(translation m, |yaw| rad) of a PoseWithCovarianceStamped against (x, y, yaw)."""
+    p = pose_msg.pose.pose
+    return (math.hypot(p.position.x - truth[0], p.position.y - truth[1]),
+            abs(angle_diff(yaw_of(p.orientation), truth[2])))

@@ -16,7 +16,6 @@ it with rosbag play --clock into the nodes of tag_seeding.test:
 import math
 import os
 import shutil
-import subprocess
 import tempfile
 import unittest
 
@@ -26,10 +25,9 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus, TagDetectionArray
 
-from rostest_support import (TopicLog, angle_diff, node_executable, package_source_dir,
-                             stamp_key, wait_until, yaw_of)
+from rostest_support import (SCENARIO_START_TIME, TopicLog, play_bag, pose_error,
+                             subscriber_count, truth_at, wait_until, write_sim_bag)
 
-START_TIME = 1000.0      # s, the factory scenario's start_time
 BAG_SECONDS = 12.0
 CAMERA_RATE = 5.0
 MAX_SEED_DELAY = 1.0     # s of simulated time from the first two-tag frame
@@ -45,11 +43,7 @@ class TagSeedingTest(unittest.TestCase):
         rospy.init_node("tag_seeding_test")
         cls.tmp = tempfile.mkdtemp(prefix="tag_seeding_")
         cls.bag = os.path.join(cls.tmp, "factory.bag")
-        scenario = os.path.join(package_source_dir(), "scenarios", "factory.yaml")
-        subprocess.run([node_executable("tag_amcl_sim_bag"), "--scenario", scenario,
-                        "--output", cls.bag, "--duration", str(BAG_SECONDS),
-                        "--camera-rate", str(CAMERA_RATE), "--no-omnicam"],
-                       check=True, stdout=subprocess.DEVNULL, timeout=120)
+        write_sim_bag("factory", cls.bag, CAMERA_RATE, duration=BAG_SECONDS)
         cls.status = TopicLog("/tag_amcl/status", LocalizationStatus)
         cls.poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
         cls.truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
@@ -61,15 +55,11 @@ class TagSeedingTest(unittest.TestCase):
             raise RuntimeError("tag_amcl_node published no status")
         cls.first_status = cls.status.last()
         # Both tag localizers must be subscribed before the bag starts.
-        if not wait_until(lambda: rospy.get_published_topics() and
-                          cls._subscribers("/camera/image_raw") >= 2, 30.0):
+        if not wait_until(lambda: subscriber_count("/camera/image_raw") >= 2, 30.0):
             raise RuntimeError("the tag localizers did not subscribe to /camera/image_raw")
-        play = subprocess.run(["rosbag", "play", "--clock", "-q", cls.bag],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=180)
-        if play.returncode != 0:
-            raise RuntimeError("rosbag play failed: " + play.stderr.decode())
+        play_bag(cls.bag, timeout=180)
         # The last frames still drain through both localizers: wait for them.
-        last_frame = START_TIME + BAG_SECONDS - 2.0 / CAMERA_RATE
+        last_frame = SCENARIO_START_TIME + BAG_SECONDS - 2.0 / CAMERA_RATE
 
         def drained(log):
             return log.last() is not None and log.last().header.stamp.to_sec() >= last_frame
@@ -79,24 +69,6 @@ class TagSeedingTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         shutil.rmtree(cls.tmp, ignore_errors=True)
-
-    @staticmethod
-    def _subscribers(topic):
-        import rosgraph
-        master = rosgraph.Master("/tag_seeding_test")
-        _, subscribers, _ = master.getSystemState()
-        for name, nodes in subscribers:
-            if name == topic:
-                return len(nodes)
-        return 0
-
-    def truth_at(self, stamp):
-        key = stamp_key(stamp)
-        for msg in self.truth.since(0):
-            if stamp_key(msg.header.stamp) == key:
-                return (msg.pose.pose.position.x, msg.pose.pose.position.y,
-                        yaw_of(msg.pose.pose.orientation))
-        return None
 
     def test_10_starts_uninitialized(self):
         self.assertEqual(self.first_status.state, LocalizationStatus.UNINITIALIZED)
@@ -130,11 +102,9 @@ class TagSeedingTest(unittest.TestCase):
         self.assertTrue(window, "no amcl_pose within %.1f s of the first two-tag frame" %
                         MAX_SEED_DELAY)
         pose = window[-1]
-        truth = self.truth_at(pose.header.stamp)
+        truth = truth_at(self.truth, pose.header.stamp)
         self.assertIsNotNone(truth, "no ground truth at the pose's stamp")
-        p = pose.pose.pose
-        xy_error = math.hypot(p.position.x - truth[0], p.position.y - truth[1])
-        yaw_error = abs(angle_diff(yaw_of(p.orientation), truth[2]))
+        xy_error, yaw_error = pose_error(pose, truth)
         rospy.loginfo("pose %.3f s after the frame: error %.4f m, %.3f deg",
                       pose.header.stamp.to_sec() - t0, xy_error, math.degrees(yaw_error))
         self.assertLessEqual(xy_error, MAX_XY_ERROR)

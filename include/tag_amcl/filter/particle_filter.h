@@ -62,6 +62,11 @@ class ParticleFilter {
   std::vector<PoseCluster> clusters();
   ParticleSpread spread() const { return ComputeSpread(particles_); }
 
+  // Caps KLD resampling below max_particles (0: no cap): a set seeded from
+  // tags stays as small as it was drawn, whatever the map's area.
+  void setParticleCeiling(int ceiling) { particle_ceiling_ = ceiling; }
+  int particleCeiling() const { return particle_ceiling_; }
+
   double wSlow() const { return w_slow_; }
   double wFast() const { return w_fast_; }
   void resetRecovery() { w_slow_ = w_fast_ = 0.0; }
@@ -76,6 +81,7 @@ class ParticleFilter {
   ParticleSet scratch_;
   std::vector<double> log_likelihood_;
   PoseBins bins_;
+  int particle_ceiling_ = 0;
   double w_slow_ = 0.0;
   double w_fast_ = 0.0;
 };

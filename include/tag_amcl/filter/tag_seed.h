@@ -28,8 +28,9 @@ std::string ToString(SeedFusion fusion);
 
 struct TagSeedParams {
   bool use_tag_seeds = true;
-  // Particles drawn from the seed's Gaussian when it replaces the set: a
-  // fixed number, whatever the map's area.
+  // Particles drawn from the seed's Gaussian when it replaces the set, and
+  // the ceiling of KLD resampling until the next initial pose or global
+  // localization: a fixed number, whatever the map's area.
   int seed_particles = 500;
   // Floors of the seed's standard deviations: a seed is never trusted more
   // than this (tag position noise is not all in the model).

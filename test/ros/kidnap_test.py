@@ -1,0 +1,106 @@
+#!/usr/bin/env python3
+"""rostest: a kidnap detected from the tags and recovered (kidnap.test).
+
+scenarios/factory_kidnap.yaml: seeded at the start in front of M0, tracking
+to t = 21 s, then teleported in front of M5 (tags in view at once). Played
+from a bag written at test time (camera 10 Hz):
+
+  10  TRACKING before the kidnap
+  20  KIDNAPPED within 2 s of the kidnap, and TRACKING again within 1 s of
+      the first dual-tag seed after KIDNAPPED was declared
+  30  the pose at the end of the run within 0.05 m / 1 deg of the truth
+"""
+
+import math
+import os
+import shutil
+import tempfile
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import PoseWithCovarianceStamped
+from nav_msgs.msg import Odometry
+from tag_amcl.msg import LocalizationStatus, TagDetectionArray
+
+from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, play_bag, pose_error,
+                             subscriber_count, truth_at, wait_until, write_sim_bag)
+
+KIDNAP_TIME = SCENARIO_START_TIME + 21.0
+BAG_SECONDS = 45.0
+CAMERA_RATE = 10.0
+MAX_DETECTION_DELAY = 2.0  # s from the kidnap to KIDNAPPED
+MAX_RECOVERY_DELAY = 1.0   # s from the next tag seed to TRACKING
+MAX_XY_ERROR = 0.05
+MAX_YAW_ERROR = math.radians(1.0)
+
+
+class KidnapTest(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("kidnap_test")
+        cls.tmp = tempfile.mkdtemp(prefix="kidnap_")
+        cls.bag = os.path.join(cls.tmp, "factory_kidnap.bag")
+        write_sim_bag("factory_kidnap", cls.bag, CAMERA_RATE)
+        cls.status = TopicLog("/tag_amcl/status", LocalizationStatus)
+        cls.poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
+        cls.truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        cls.detections = TopicLog("/tag_localizer/detections", TagDetectionArray)
+        cls.rosout = RosoutLog()
+        if not cls.status.wait_for(timeout=30.0):
+            raise RuntimeError("tag_amcl_node published no status")
+        if not wait_until(lambda: subscriber_count("/camera/image_raw") >= 1 and
+                          subscriber_count("/tag_seed") >= 1, 30.0):
+            raise RuntimeError("the nodes did not subscribe")
+        play_bag(cls.bag, timeout=240)
+        end = SCENARIO_START_TIME + BAG_SECONDS - 1.0
+        wait_until(lambda: cls.poses.last() is not None and
+                   cls.poses.last().header.stamp.to_sec() >= end, 10.0)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def states(self):
+        return [(s.header.stamp.to_sec(), s.state, s.reason) for s in self.status.since(0)]
+
+    def test_10_tracking_before_the_kidnap(self):
+        before = [s for s in self.states() if s[0] < KIDNAP_TIME]
+        self.assertTrue(before, "no status before the kidnap")
+        self.assertEqual(before[-1][1], LocalizationStatus.TRACKING, before[-1])
+
+    def test_20_detected_and_recovered(self):
+        states = self.states()
+        kidnapped = next((s for s in states if s[1] == LocalizationStatus.KIDNAPPED), None)
+        self.assertIsNotNone(kidnapped, "KIDNAPPED never declared")
+        rospy.loginfo("KIDNAPPED %.3f s after the kidnap: %s", kidnapped[0] - KIDNAP_TIME, kidnapped[2])
+        self.assertGreaterEqual(kidnapped[0], KIDNAP_TIME)
+        self.assertLessEqual(kidnapped[0], KIDNAP_TIME + MAX_DETECTION_DELAY)
+        self.assertIsNotNone(self.rosout.find(r"TRACKING -> KIDNAPPED", node="/tag_amcl", timeout=0.0),
+                             "the transition was not logged")
+
+        seed_frame = next((f for f in self.detections.since(0)
+                           if f.seed_published and f.header.stamp.to_sec() >= kidnapped[0]), None)
+        self.assertIsNotNone(seed_frame, "no tag seed after KIDNAPPED")
+        t_seed = seed_frame.header.stamp.to_sec()
+        tracking = next((s for s in states
+                         if s[0] >= kidnapped[0] and s[1] == LocalizationStatus.TRACKING), None)
+        self.assertIsNotNone(tracking, "never TRACKING again")
+        rospy.loginfo("TRACKING %.3f s after the first seed after KIDNAPPED (%s)",
+                      tracking[0] - t_seed, tracking[2])
+        self.assertLessEqual(tracking[0], t_seed + MAX_RECOVERY_DELAY)
+
+    def test_30_final_pose(self):
+        pose = self.poses.last()
+        self.assertIsNotNone(pose)
+        truth = truth_at(self.truth, pose.header.stamp)
+        self.assertIsNotNone(truth, "no ground truth at the last pose's stamp")
+        xy, yaw = pose_error(pose, truth)
+        rospy.loginfo("final pose error %.4f m, %.3f deg", xy, math.degrees(yaw))
+        self.assertLessEqual(xy, MAX_XY_ERROR)
+        self.assertLessEqual(yaw, MAX_YAW_ERROR)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("tag_amcl", "kidnap", KidnapTest)
