@@ -109,3 +109,24 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(${rostest_file})
   endforeach()
 endif()
+
+# ---------------------------------------------------------------------------
+# rviz plugins (rviz_plugins.xml): built only when rviz and Qt5 are there, so
+# the package builds on a headless machine without them.
+find_package(rviz QUIET)
+find_package(Qt5 COMPONENTS Widgets QUIET)
+if(rviz_FOUND AND Qt5Widgets_FOUND)
+  # The headers are listed so that AUTOMOC finds their Q_OBJECT classes.
+  file(GLOB RVIZ_SOURCES CONFIGURE_DEPENDS src/rviz/*.cpp include/tag_amcl/rviz/*.h)
+  add_library(tag_amcl_rviz ${RVIZ_SOURCES})
+  set_target_properties(tag_amcl_rviz PROPERTIES AUTOMOC ON)
+  target_include_directories(tag_amcl_rviz PRIVATE include ${catkin_INCLUDE_DIRS} ${rviz_INCLUDE_DIRS})
+  target_link_libraries(tag_amcl_rviz ${rviz_LIBRARIES} ${catkin_LIBRARIES} Qt5::Widgets)
+  add_dependencies(tag_amcl_rviz ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+  install(TARGETS tag_amcl_rviz
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  install(FILES rviz_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+else()
+  message(STATUS "tag_amcl: rviz or Qt5 Widgets not found, the rviz panel is not built")
+endif()

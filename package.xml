@@ -38,10 +38,12 @@
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>apriltag</depend>
+  <depend>rviz</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
 
   <export>
+    <rviz plugin="${prefix}/rviz_plugins.xml"/>
   </export>
 </package>
