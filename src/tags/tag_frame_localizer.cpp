@@ -120,8 +120,15 @@ TagFrameResult TagFrameLocalizer::process(const cv::Mat& gray8,
       record.reason = s.why_not;
       continue;
     }
-    // Known and measured but left out of a consistent solution: say how far
-    // it is from where the solution puts it.
+    // Known and measured but left out of a consistent solution: beyond
+    // max_range (the solver never weighed it), or say how far it is from
+    // where the solution puts it.
+    const double range = record.observation.range();
+    if (range > params_.solver.max_range) {
+      record.reason = "at range " + FormatNumber(range) + " m, beyond max_range (" +
+                      FormatNumber(params_.solver.max_range) + " m)";
+      continue;
+    }
     const TagMapEntry* entry = tag_map_.find(record.detection.id, record.detection.family);
     const Eigen::Vector2d& p = record.observation.position_in_base;
     Eigen::Vector2d predicted;
