@@ -72,6 +72,7 @@ void Localizer::setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covaria
                      std::sqrt(covariance(2, 2)) <= params_.converged_sigma_yaw;
   state_ = tight ? LocalizationState::kTracking : LocalizationState::kConverging;
   kidnap_monitor_.reset();
+  inconsistent_seeds_in_row_ = 0;  // they disagreed with the estimate this pose replaces
   transition_reason_ = "pose given";
 }
 
@@ -81,6 +82,7 @@ bool Localizer::globalLocalization() {
   resample_count_ = 0;
   state_ = LocalizationState::kGlobal;
   kidnap_monitor_.reset();
+  inconsistent_seeds_in_row_ = 0;
   transition_reason_ = "global localization";
   return true;
 }
@@ -119,10 +121,11 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
   const double floors[3] = {p.seed_min_sigma_xy, p.seed_min_sigma_xy, p.seed_min_sigma_yaw};
   for (int i = 0; i < 3; ++i) covariance(i, i) = std::max(covariance(i, i), floors[i] * floors[i]);
 
+  // Anything but TRACKING: GLOBAL lasts only until the next scan, after
+  // which a uniform search (global localization, the kidnap fallback) is
+  // CONVERGING, and a seed must end it rather than be compared with it.
   const bool replace = reseed_requested_ || !has_estimate_ ||
-                       state_ == LocalizationState::kUninitialized ||
-                       state_ == LocalizationState::kGlobal ||
-                       state_ == LocalizationState::kKidnapped;
+                       state_ != LocalizationState::kTracking;
   if (replace) {
     const LocalizationState before = state_;
     setPose(seed_now, covariance, p.seed_particles);
@@ -275,8 +278,9 @@ void Localizer::updateState() {
     transition_reason_ = "particle set converged";
     kidnap_monitor_.reset();
   } else if (state_ == LocalizationState::kGlobal) {
+    // The same search narrowing: keep the reason that started it (the
+    // service, or the kidnap fallback) for the one log line of this change.
     state_ = LocalizationState::kConverging;
-    transition_reason_ = "global localization narrowing";
   }
 }
 

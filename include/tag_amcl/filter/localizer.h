@@ -78,9 +78,9 @@ class Localizer {
 
   // Queues a tag seed (replacing one still queued); the next processScan
   // moves it through odometry from its image stamp to the scan's odometry
-  // pose and applies it before the filter update. When UNINITIALIZED, GLOBAL
-  // or KIDNAPPED (or after requestReseed) the seed replaces the set by
-  // seeding.seed_particles particles; otherwise it is compared with the
+  // pose and applies it before the filter update. In any state but TRACKING
+  // (or after requestReseed) the seed replaces the set by
+  // seeding.seed_particles particles; while TRACKING it is compared with the
   // estimate (consistent: optionally fused; inconsistent: counted).
   void submitTagSeed(const TagSeed& seed);
   bool hasPendingSeed() const { return has_pending_seed_; }

@@ -393,7 +393,7 @@ TEST_F(LocalizerKidnapTest, FallsBackToGlobalLocalizationAfterTheTimeoutWithoutA
 // node's ROS_WARN on fell_back_to_global and the state-change log line both
 // print that instead of why (issue 5: "falls back to global localization
 // and says so"). Enable with the fix proposed in the report.
-TEST_F(LocalizerKidnapTest, DISABLED_FallbackSaysWhyInTheTransitionReason) {
+TEST_F(LocalizerKidnapTest, FallbackSaysWhyInTheTransitionReason) {
   Localizer localizer(params_, map_);
   double stamp = 0.0;
   startTracking(&localizer, here_, &stamp);

@@ -488,7 +488,7 @@ TEST_F(LocalizerSeedTest, AConsistentSeedResetsTheCount) {
 // still counts after the user gave a new pose: one disagreeing seed after
 // the new pose declares KIDNAPPED at once (kidnap_seed_count 2). Enable with
 // the fix proposed in the report.
-TEST_F(LocalizerSeedTest, DISABLED_ANewPoseForgetsTheDisagreeingSeeds) {
+TEST_F(LocalizerSeedTest, ANewPoseForgetsTheDisagreeingSeeds) {
   Localizer localizer(params_, map_);
   startTracking(&localizer);
   localizer.submitTagSeed(MakeSeed(elsewhere_, Sigmas(0.05, 0.03), truth_));
@@ -658,7 +658,7 @@ TEST_F(LocalizerSeedTest, SeedDuringGlobalLocalizationReseeds) {
 // none), so after the kidnap fallback to global localization (or the
 // global_localization service) the next tag sighting does not re-seed.
 // Enable with the fix proposed in the report.
-TEST_F(LocalizerSeedTest, DISABLED_SeedWhileGlobalLocalizationIsStillNarrowingReseeds) {
+TEST_F(LocalizerSeedTest, SeedWhileGlobalLocalizationIsStillNarrowingReseeds) {
   Localizer localizer(params_, map_);
   ASSERT_TRUE(localizer.globalLocalization());
   ASSERT_TRUE(localizer.processScan(truth_, scanAt(truth_)).filter_updated);
