@@ -31,7 +31,7 @@ catkin_package(
 # ---------------------------------------------------------------------------
 # Core: C++17 + Eigen + OpenCV + yaml-cpp, no ROS headers.
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
-  src/common/*.cpp src/camera/*.cpp src/map/*.cpp src/filter/*.cpp src/tags/*.cpp src/features/*.cpp src/sim/*.cpp)
+  src/common/*.cpp src/camera/*.cpp src/map/*.cpp src/experiments/*.cpp src/filter/*.cpp src/tags/*.cpp src/features/*.cpp src/sim/*.cpp)
 add_library(tag_amcl_core ${CORE_SOURCES})
 target_include_directories(tag_amcl_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
   ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS} ${APRILTAG_INCLUDE_DIRS})
