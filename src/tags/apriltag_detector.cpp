@@ -127,10 +127,18 @@ std::vector<TagDetection> AprilTagDetector::detect(const cv::Mat& gray8) {
   }
   std::vector<TagDetection> out;
   if (gray8.empty()) return out;
-  // A view of the caller's pixels: libapriltag only reads them.
-  image_u8_t image{gray8.cols, gray8.rows, static_cast<int32_t>(gray8.step[0]), gray8.data};
-  zarray_t* detections = apriltag_detector_detect(impl_->detector, &image);
   const AprilTagDetectorParams& p = impl_->params;
+  // A view of the caller's pixels. libapriltag only reads them, except that
+  // without decimation it blurs (quad_sigma != 0) the image it was given in
+  // place, then decodes the blurred pixels: it gets a copy then.
+  cv::Mat copy;
+  const cv::Mat* pixels = &gray8;
+  if (p.quad_sigma != 0.0 && p.quad_decimate <= 1.0) {
+    copy = gray8.clone();
+    pixels = &copy;
+  }
+  image_u8_t image{pixels->cols, pixels->rows, static_cast<int32_t>(pixels->step[0]), pixels->data};
+  zarray_t* detections = apriltag_detector_detect(impl_->detector, &image);
   for (int k = 0; k < zarray_size(detections); ++k) {
     apriltag_detection_t* d = nullptr;
     zarray_get(detections, k, &d);

@@ -97,7 +97,8 @@ TagPoseSolution SolveDualTag(const TagObservation& a, const TagMapEntry& a_in_ma
   TagPoseSolution solution;
   solution.ok = true;
   solution.base_in_map = solve(measurement);
-  const double sa = params.positionSigma(a.range()), sb = params.positionSigma(b.range());
+  const double sa = params.positionSigma(a.range(), a.incidence);
+  const double sb = params.positionSigma(b.range(), b.incidence);
   Eigen::VectorXd variances(4);
   variances << sa * sa, sa * sa, sb * sb, sb * sb;
   solution.covariance = PropagatePoseCovariance(solve, measurement, variances);

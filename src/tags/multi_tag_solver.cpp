@@ -131,7 +131,7 @@ TagPoseSolution SolveMultiTag(const std::vector<TagObservation>& observations,
   for (size_t k = 0; k < m; ++k) {
     const Candidate& c = candidates[best_inliers[k]];
     in_map[k] = c.in_map;
-    sigmas[k] = params.positionSigma(c.observation->range());
+    sigmas[k] = params.positionSigma(c.observation->range(), c.observation->incidence);
     weights[k] = 1.0 / (sigmas[k] * sigmas[k]);
     measurement.segment<2>(2 * k) = c.observation->position_in_base;
     variances.segment<2>(2 * k).setConstant(sigmas[k] * sigmas[k]);

@@ -40,7 +40,7 @@ TagPoseSolution SolveSingleTag(const TagObservation& observation, const TagMapEn
   TagPoseSolution solution;
   solution.ok = true;
   solution.base_in_map = solve(measurement);
-  const double sigma = params.positionSigma(range);
+  const double sigma = params.positionSigma(range, observation.incidence);
   Eigen::VectorXd variances(3);
   variances << sigma * sigma, sigma * sigma, params.normal_yaw_sigma * params.normal_yaw_sigma;
   solution.covariance = PropagatePoseCovariance(solve, measurement, variances);

@@ -1,6 +1,5 @@
 #include "tag_amcl/tags/tag_solver_params.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "tag_amcl/common/format_number.h"
@@ -8,9 +7,8 @@
 namespace tag_amcl {
 
 double TagSolverParams::positionSigma(double range, double incidence) const {
-  const double theta = std::min(std::abs(incidence), position_sigma_max_incidence);
-  const double oblique = 1.0 + position_sigma_incidence_gain * (1.0 / std::cos(theta) - 1.0);
-  return (position_sigma_base + position_sigma_per_m * range) * oblique;
+  const double at_range = position_sigma_base + range * (position_sigma_per_m + range * position_sigma_per_m2);
+  return at_range * (1.0 + position_sigma_incidence_gain * (1.0 - std::cos(incidence)));
 }
 
 std::vector<std::string> ValidateTagSolverParams(const TagSolverParams& p) {
@@ -23,10 +21,10 @@ std::vector<std::string> ValidateTagSolverParams(const TagSolverParams& p) {
   };
   positive("position_sigma_base", p.position_sigma_base, false);
   positive("position_sigma_per_m", p.position_sigma_per_m, true);
-  positive("position_sigma_incidence_gain", p.position_sigma_incidence_gain, true);
-  if (!(p.position_sigma_max_incidence > 0.0 && p.position_sigma_max_incidence < 1.5)) {
-    errors.push_back("tags.position_sigma_max_incidence (" + FormatNumber(p.position_sigma_max_incidence) +
-                     ") must be in (0, 1.5) rad");
+  positive("position_sigma_per_m2", p.position_sigma_per_m2, true);
+  if (!std::isfinite(p.position_sigma_incidence_gain) || p.position_sigma_incidence_gain <= -1.0) {
+    errors.push_back("tags.position_sigma_incidence_gain (" + FormatNumber(p.position_sigma_incidence_gain) +
+                     ") must be > -1");
   }
   positive("normal_yaw_sigma", p.normal_yaw_sigma, false);
   positive("max_range", p.max_range, false);

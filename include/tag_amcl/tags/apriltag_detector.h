@@ -28,10 +28,20 @@ struct AprilTagDetectorParams {
   // Quads are searched on an image decimated by this factor (libapriltag's
   // quad_decimate, >= 1): faster, fewer far tags; decoding and refinement use
   // the full image.
-  double quad_decimate = 2.0;
-  // Gaussian blur (sigma, pixels) before quad search; 0 = none, < 0 sharpens
-  // (libapriltag's quad_sigma).
-  double quad_sigma = 0.0;
+  // Defaults 1.5 and 0.8 (libapriltag's: 2 and 0) are measured
+  // (benchmarks/README.md, docs/tags.md): on rendered C920 frames with
+  // sensor noise (sigma 2 grey levels) the unblurred quad search segments
+  // the noise of every flat wall into thousands of clusters (26 ms per
+  // 1280x720 frame on 2 threads); the blur takes it to 5 ms, and decimating
+  // by 1.5 instead of 2 keeps the far oblique tags (176 of 180 tag views at
+  // 4-5 m and 0-60 deg against 168 for 2 / 0).
+  double quad_decimate = 1.5;
+  // Gaussian blur (sigma, pixels of the decimated image) before quad search;
+  // 0 = none, < 0 sharpens (libapriltag's quad_sigma; its header: "very noisy
+  // images benefit from non-zero values (e.g. 0.8)"). With quad_decimate 1
+  // libapriltag also decodes and refines the corners on the blurred pixels
+  // (slightly less precise corners); decimated, it keeps the original.
+  double quad_sigma = 0.8;
   // Worker threads of libapriltag (>= 1).
   int nthreads = 2;
   // Snap quad edges to strong gradients in the full image (libapriltag's
@@ -71,7 +81,9 @@ class AprilTagDetector {
   AprilTagDetector& operator=(AprilTagDetector&&) noexcept;
 
   // `gray8` must be CV_8UC1 (throws std::invalid_argument otherwise); it is
-  // borrowed, not copied (any row stride). Detections passing the hamming and
+  // borrowed, not copied (any row stride), and never modified (libapriltag
+  // 3.3 blurs its input in place when quad_decimate is 1 and quad_sigma is
+  // not 0: the wrapper hands it a copy then). Detections passing the hamming and
   // margin filters, sorted by (family, id) (ties: by centre u, then v).
   std::vector<TagDetection> detect(const cv::Mat& gray8);
 

@@ -32,7 +32,7 @@ bool DualTagPose(const Eigen::Vector2d& a_in_base, const Eigen::Vector2d& b_in_b
                  Pose2* base_in_map);
 
 // Gated dual-tag solution with the covariance of isotropic tag position noise
-// sigma(range) (TagSolverParams::positionSigma) propagated through the solver.
+// sigma(range, incidence) (TagSolverParams::positionSigma) propagated through the solver.
 TagPoseSolution SolveDualTag(const TagObservation& a, const TagMapEntry& a_in_map,
                              const TagObservation& b, const TagMapEntry& b_in_map,
                              const TagSolverParams& params = TagSolverParams());

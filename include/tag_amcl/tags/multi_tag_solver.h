@@ -4,9 +4,9 @@
 // pair's dual-tag pose is a hypothesis, its inliers the tags whose residual
 // |R p + t - m| is at most params.inlier_distance), then the closed-form
 // weighted 2D rigid alignment (rigid_alignment_2d.h) over the inliers with
-// weights 1 / sigma(range)^2.
+// weights 1 / sigma(range, incidence)^2.
 //
-// Covariance: sigma(range) propagated through the alignment, multiplied by
+// Covariance: sigma(range, incidence) propagated through the alignment, multiplied by
 // max(1, chi2 / (2n - 3)) with chi2 = sum_i |residual_i|^2 / sigma_i^2 when
 // more than two tags are used, so a fit worse than the noise model grows it.
 

@@ -14,7 +14,7 @@
 namespace tag_amcl {
 
 // Refuses non-finite input (position or normal yaw) and a tag beyond
-// params.max_range. Covariance: isotropic position noise sigma(range) and
+// params.max_range. Covariance: isotropic position noise sigma(range, incidence) and
 // params.normal_yaw_sigma on the normal yaw, propagated through eq. 15.
 TagPoseSolution SolveSingleTag(const TagObservation& observation, const TagMapEntry& tag_in_map,
                                const TagSolverParams& params = TagSolverParams());

@@ -8,16 +8,23 @@
 namespace tag_amcl {
 
 struct TagSolverParams {
-  // Per-tag isotropic position noise of a detected tag centre in base_link:
-  // sigma(range) = position_sigma_base + position_sigma_per_m * range.
-  double position_sigma_base = 0.01;     // m
-  double position_sigma_per_m = 0.005;   // m per m of range
-  // Growth with the incidence angle theta between the tag's normal and the
-  // line of sight: sigma is multiplied by
-  // 1 + position_sigma_incidence_gain * (1 / cos(theta) - 1)
-  // (theta clamped to position_sigma_max_incidence).
-  double position_sigma_incidence_gain = 0.0;
-  double position_sigma_max_incidence = 1.3;  // rad (~75 deg)
+  // Per-tag isotropic position noise of a detected tag centre in base_link,
+  // range r (m, floor plane) and incidence theta (rad, 0 = head-on):
+  //   sigma = (position_sigma_base + position_sigma_per_m r + position_sigma_per_m2 r^2)
+  //           * (1 + position_sigma_incidence_gain (1 - cos theta)).
+  // Fitted (docs/tags.md, "Noise model") to the error along the line of
+  // sight of 2510 tag views on rendered C920 frames (0.16 m tags, 1-5 m,
+  // 0-60 deg, quad_decimate 2): 0.010 mm + 0 r + 0.680 mm r^2, gain -0.145;
+  // the rendered error is 3.3x below the real rotation series' (same apparent
+  // tag size), so the r^2 term here is the rendered one times 3.3
+  // (tools/fit_tag_noise.py samples.csv --rotation-series rotation.csv):
+  // 2.4 mm at 1 m, 21 mm at 3 m, 58 mm at 5 m head-on. Depth error of
+  // a 4-corner pose grows as r^2 (apparent size ~ 1/r, depth ~ r); an oblique
+  // tag is slightly better placed (perspective of its near and far edges).
+  double position_sigma_base = 0.0001;       // m (fit at its 0.01 mm bound; > 0 keeps weights finite)
+  double position_sigma_per_m = 0.0;         // m per m of range (fit: 0)
+  double position_sigma_per_m2 = 0.0023;     // m per m^2 of range
+  double position_sigma_incidence_gain = -0.15;  // > -1 (sigma stays positive at 90 deg)
   // Noise of the measured normal yaw of one tag (single-tag solver only), rad.
   double normal_yaw_sigma = 0.035;       // ~2 deg
   // Tags farther than this from base_link are not used, m.
@@ -34,8 +41,7 @@ struct TagSolverParams {
   // is tried (deterministic).
   int ransac_max_iterations = 100;
 
-  // Grows with 1 / cos(incidence) (a tag seen obliquely is foreshortened);
-  // incidence in rad, 0 = head-on. Constants to be fitted (issue 4, item 3).
+  // The model above; `incidence` in rad (its absolute value is used).
   double positionSigma(double range, double incidence = 0.0) const;
 };
 

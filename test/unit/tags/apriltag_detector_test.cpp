@@ -57,10 +57,12 @@ std::vector<Reference> ReadReference(const std::string& path) {
 // detection found with the same id and all four corners within 1 px, no
 // other detection. The references are that detector's own output with
 // quad_decimate 1 and refine_edges off (and its default of 2 corrected
-// bits, no margin filter), in libapriltag's pixel convention: ours + 0.5.
+// bits, no blur, no margin filter), in libapriltag's pixel convention: ours
+// + 0.5.
 TEST(AprilTagDetectorTest, UpstreamPhotosMatchTheirReferenceCorners) {
   AprilTagDetectorParams params;
   params.quad_decimate = 1.0;
+  params.quad_sigma = 0.0;  // libapriltag's default
   params.refine_edges = false;
   params.max_hamming = 2;
   params.min_decision_margin = 0.0;
@@ -113,6 +115,7 @@ TEST(AprilTagDetectorTest, RenderedCornersInOpenCvConventionAndOrder) {
   const cv::Mat image = scene.render(base, 0);
   AprilTagDetectorParams params;
   params.quad_decimate = 1.0;
+  params.quad_sigma = 0.0;  // undecimated, libapriltag refines on the blurred pixels
   AprilTagDetector detector(params);
   const std::vector<TagDetection> detections = detector.detect(image);
   ASSERT_EQ(detections.size(), 2u);
@@ -229,6 +232,32 @@ TEST(AprilTagDetectorTest, RefusesImagesThatAreNot8BitGray) {
   ASSERT_EQ(in_view.size(), 1u);
   ASSERT_EQ(in_copy.size(), 1u);
   EXPECT_LT((in_view[0].corners[0] - in_copy[0].corners[0]).norm(), 1e-9);
+}
+
+// libapriltag blurs an undecimated input in place when quad_sigma != 0 (and
+// then decodes the blurred pixels): the caller's image must stay as it was,
+// and repeated calls on it must keep finding the tag with the same margin.
+TEST(AprilTagDetectorTest, NeverModifiesTheImage) {
+  testing::RenderedTagScene scene({testing::Tag(6, Pose3{0.0, 0.0, 0.45, 0.0, 0.0, 0.0})});
+  const cv::Mat image = scene.render(Pose2(2.0, 0.0, M_PI), 2);
+  const cv::Mat original = image.clone();
+  for (double sigma : {0.8, -0.8}) {
+    for (double decimate : {1.0, 2.0}) {
+      AprilTagDetectorParams params;
+      params.quad_decimate = decimate;
+      params.quad_sigma = sigma;
+      params.min_decision_margin = 0.0;
+      AprilTagDetector detector(params);
+      const auto first = detector.detect(image);
+      ASSERT_EQ(first.size(), 1u) << "sigma " << sigma << " decimate " << decimate;
+      for (int k = 0; k < 5; ++k) {
+        const auto again = detector.detect(image);
+        ASSERT_EQ(again.size(), 1u);
+        EXPECT_DOUBLE_EQ(again[0].decision_margin, first[0].decision_margin);
+      }
+      EXPECT_EQ(cv::norm(image, original, cv::NORM_INF), 0.0) << "sigma " << sigma << " decimate " << decimate;
+    }
+  }
 }
 
 TEST(AprilTagDetectorTest, RefusesBadParameters) {

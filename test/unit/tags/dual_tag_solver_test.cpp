@@ -37,10 +37,11 @@ TEST(DualTagSolverTest, PaperGeometryByHand) {
   const TagPoseSolution s = SolveDualTag(At(2, 3.0, 0.3), t2, At(3, 3.0, -0.3), t3);
   ASSERT_TRUE(s.ok) << s.why_not;
   EXPECT_POSE_NEAR(s.base_in_map, Pose2(1.0, 1.0, M_PI / 2), 1e-12, 1e-12);
-  // Covariance by hand: both tags at range sqrt(3^2 + 0.3^2) = 3.01496 m, so
-  // sigma = 0.01 + 0.005 * 3.01496 = 0.0250748 m. Only the components
-  // perpendicular to the 0.6 m baseline turn it: var(yaw) = 2 sigma^2 / 0.6^2.
-  const double sigma = 0.01 + 0.005 * std::hypot(3.0, 0.3);
+  // Covariance by hand: both tags at range r = sqrt(3^2 + 0.3^2) = 3.01496 m
+  // seen head-on, so the default noise model gives sigma = 0.0001 + 0.0023 r^2
+  // = 0.0210070 m. Only the components perpendicular to the 0.6 m baseline
+  // turn it: var(yaw) = 2 sigma^2 / 0.6^2.
+  const double sigma = 0.0001 + 0.0023 * (3.0 * 3.0 + 0.3 * 0.3);
   EXPECT_NEAR(s.covariance(2, 2), 2 * sigma * sigma / 0.36, 1e-9);
 }
 

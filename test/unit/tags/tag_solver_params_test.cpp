@@ -11,10 +11,29 @@ TEST(TagSolverParamsTest, DefaultsAreValid) {
   EXPECT_TRUE(ValidateTagSolverParams(TagSolverParams()).empty());
 }
 
-TEST(TagSolverParamsTest, NoiseModelIsAffineInRange) {
+TEST(TagSolverParamsTest, NoiseModelQuadraticInRangeWithIncidenceFactor) {
+  TagSolverParams p;
+  p.position_sigma_base = 0.001;
+  p.position_sigma_per_m = 0.002;
+  p.position_sigma_per_m2 = 0.003;
+  p.position_sigma_incidence_gain = 0.5;
+  EXPECT_DOUBLE_EQ(p.positionSigma(0.0), 0.001);
+  EXPECT_DOUBLE_EQ(p.positionSigma(2.0), 0.001 + 0.004 + 0.012);
+  // 60 deg: 1 + 0.5 (1 - 0.5) = 1.25; the sign of the incidence does not matter.
+  EXPECT_NEAR(p.positionSigma(2.0, M_PI / 3), 0.017 * 1.25, 1e-15);
+  EXPECT_NEAR(p.positionSigma(2.0, -M_PI / 3), 0.017 * 1.25, 1e-15);
+  EXPECT_DOUBLE_EQ(p.positionSigma(2.0, 0.0), p.positionSigma(2.0));
+}
+
+// The fitted defaults (docs/tags.md): 2.4 mm at 1 m, 21 mm at 3 m, 58 mm at
+// 5 m head-on, a little less seen obliquely, positive at grazing incidence.
+TEST(TagSolverParamsTest, FittedDefaults) {
   const TagSolverParams p;
-  EXPECT_DOUBLE_EQ(p.positionSigma(0.0), 0.01);
-  EXPECT_DOUBLE_EQ(p.positionSigma(4.0), 0.01 + 0.005 * 4.0);
+  EXPECT_NEAR(p.positionSigma(1.0), 0.0024, 0.0001);
+  EXPECT_NEAR(p.positionSigma(3.0), 0.0208, 0.0002);
+  EXPECT_NEAR(p.positionSigma(5.0), 0.0576, 0.0005);
+  EXPECT_LT(p.positionSigma(3.0, 1.0), p.positionSigma(3.0));
+  EXPECT_GT(p.positionSigma(3.0, M_PI / 2), 0.0);
 }
 
 TEST(TagSolverParamsTest, MessagesNameFieldValueAndRule) {
@@ -27,6 +46,14 @@ TEST(TagSolverParamsTest, MessagesNameFieldValueAndRule) {
   EXPECT_EQ(errors[0], "tags.position_sigma_base (0) must be > 0");
   EXPECT_EQ(errors[1], "tags.max_range (nan) must be > 0");
   EXPECT_EQ(errors[2], "tags.ransac_max_iterations (0) must be >= 1");
+
+  TagSolverParams q;
+  q.position_sigma_per_m2 = -0.001;
+  q.position_sigma_incidence_gain = -1.0;
+  const auto more = ValidateTagSolverParams(q);
+  ASSERT_EQ(more.size(), 2u);
+  EXPECT_EQ(more[0], "tags.position_sigma_per_m2 (-0.001) must be >= 0");
+  EXPECT_EQ(more[1], "tags.position_sigma_incidence_gain (-1) must be > -1");
 }
 
 }  // namespace

@@ -1,0 +1,248 @@
+// tag_detection_bench: time of the tag front end on one camera frame:
+// AprilTagDetector::detect + TagPoseEstimator::estimate + ObserveTagInBase
+// for every detection (what tag_localizer_node does per image before the
+// solver), on rendered C920 frames of the distance_sweep world with its two
+// 0.16 m tags 2 m ahead, at 1280x720 and 1920x1080, for several
+// quad_decimate values and thread counts. Prints median and p95 over the
+// repetitions and the machine it ran on (DESIGN.md: benchmarks print
+// figures, not verdicts of a test; exits 0 either way). Goal (issue 4):
+// 1280x720 with two tags, 2 threads, median <= 15 ms.
+//
+// Usage (from the repository root):
+//   tag_detection_bench [--scenario scenarios/distance_sweep.yaml]
+//                       [--calibration-1080 config/cameras/c920_1920x1080.yaml]
+//                       [--reps N] [--decimates 1,1.5,2,3] [--threads 1,2] [--sigmas 0,0.8]
+//                       [--range M] [--profile DECIMATE:THREADS:HEIGHT[:SIGMA]]
+//                       [--write-frames DIR]
+// --profile loops forever on one configuration (for perf); --write-frames
+// saves the two rendered frames as PNG.
+//
+// No ROS: only the core library (tag_amcl_core).
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "tag_amcl/camera/camera_calibration.h"
+#include "tag_amcl/common/random.h"
+#include "tag_amcl/map/map_loader.h"
+#include "tag_amcl/sim/camera_renderer.h"
+#include "tag_amcl/sim/pose3.h"
+#include "tag_amcl/sim/scenario_loader.h"
+#include "tag_amcl/sim/world.h"
+#include "tag_amcl/tags/apriltag_detector.h"
+#include "tag_amcl/tags/tag_pose_estimator.h"
+
+namespace tag_amcl {
+namespace bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0, Clock::time_point t1) {
+  return std::chrono::duration<double, std::milli>(t1 - t0).count();
+}
+
+struct Stats {
+  double median = 0.0, p95 = 0.0, min = 0.0;  // ms
+};
+
+Stats Summarise(std::vector<double> ms) {
+  std::sort(ms.begin(), ms.end());
+  Stats s;
+  s.min = ms.front();
+  s.median = ms[ms.size() / 2];
+  s.p95 = ms[std::min(ms.size() - 1, static_cast<size_t>(0.95 * ms.size()))];
+  return s;
+}
+
+std::vector<double> ParseList(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(std::atof(item.c_str()));
+  return out;
+}
+
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  }
+  return "unknown";
+}
+
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+struct Frame {
+  std::string name;
+  cv::Mat image;
+  CameraCalibration calibration;
+};
+
+// The scenario's world and camera mount, base_link at (base_x, 0) facing the
+// tag wall (-x), rendered at the given calibration with the scenario's image
+// noise.
+Frame RenderFrame(const Scenario& scenario, const World& world, const CameraCalibration& calibration, double base_x) {
+  const Eigen::Isometry3d optical_in_base = scenario.camera.camera_in_base.toIsometry() * OpticalFrameInBodyFrame();
+  CameraRenderer renderer(scenario.camera.render, calibration, optical_in_base, world);
+  Rng rng(1);
+  Frame f;
+  f.name = std::to_string(calibration.width) + "x" + std::to_string(calibration.height);
+  f.calibration = calibration;
+  renderer.render(Pose2(base_x, 0.0, M_PI), &rng, &f.image);
+  return f;
+}
+
+struct Timing {
+  Stats total, detect, estimate;
+  size_t detections = 0;
+};
+
+Timing Run(const Frame& frame, const Eigen::Isometry3d& optical_in_base, double decimate, double sigma, int threads,
+           int reps, double tag_size) {
+  AprilTagDetectorParams params;
+  params.quad_decimate = decimate;
+  params.quad_sigma = sigma;
+  params.nthreads = threads;
+  AprilTagDetector detector(params);
+  const TagPoseEstimator estimator(frame.calibration);
+  std::vector<double> total, detect, estimate;
+  Timing t;
+  for (int rep = -3; rep < reps; ++rep) {  // 3 warm-up runs
+    const Clock::time_point t0 = Clock::now();
+    const std::vector<TagDetection> detections = detector.detect(frame.image);
+    const Clock::time_point t1 = Clock::now();
+    double checksum = 0.0;
+    for (const TagDetection& d : detections) {
+      Eigen::Isometry3d tag_in_camera;
+      if (estimator.estimate(d, tag_size, &tag_in_camera, nullptr, nullptr)) {
+        checksum += ObserveTagInBase(d, tag_in_camera, optical_in_base).position_in_base.x();
+      }
+    }
+    const Clock::time_point t2 = Clock::now();
+    asm volatile("" : : "r,m"(checksum) : "memory");
+    t.detections = detections.size();
+    if (rep < 0) continue;
+    total.push_back(MsSince(t0, t2));
+    detect.push_back(MsSince(t0, t1));
+    estimate.push_back(MsSince(t1, t2));
+  }
+  t.total = Summarise(total);
+  t.detect = Summarise(detect);
+  t.estimate = Summarise(estimate);
+  return t;
+}
+
+int Main(int argc, char** argv) {
+  std::string scenario_path = "scenarios/distance_sweep.yaml";
+  std::string calibration_1080 = "config/cameras/c920_1920x1080.yaml";
+  std::vector<double> decimates = {1.0, 1.5, 2.0, 3.0};
+  std::vector<double> threads = {1, 2};
+  std::vector<double> sigmas = {0.0, 0.8};
+  int reps = 100;
+  double range = 2.0;
+  std::string profile, frames_dir;
+  for (int k = 1; k < argc; ++k) {
+    const std::string arg = argv[k];
+    auto next = [&]() -> std::string {
+      if (k + 1 >= argc) {
+        std::fprintf(stderr, "tag_detection_bench: %s needs a value\n", arg.c_str());
+        std::exit(2);
+      }
+      return argv[++k];
+    };
+    if (arg == "--scenario") scenario_path = next();
+    else if (arg == "--calibration-1080") calibration_1080 = next();
+    else if (arg == "--reps") reps = std::max(1, std::atoi(next().c_str()));
+    else if (arg == "--decimates") decimates = ParseList(next());
+    else if (arg == "--threads") threads = ParseList(next());
+    else if (arg == "--sigmas") sigmas = ParseList(next());
+    else if (arg == "--range") range = std::atof(next().c_str());
+    else if (arg == "--profile") profile = next();
+    else if (arg == "--write-frames") frames_dir = next();
+    else {
+      std::fprintf(stderr, "tag_detection_bench: unknown argument %s (see the file's header)\n", arg.c_str());
+      return 2;
+    }
+  }
+  const Scenario scenario = LoadScenario(scenario_path);
+  const World world(scenario.world, LoadMapFromYaml(scenario.world.map_yaml));
+  const double tag_size = world.tags().empty() ? 0.16 : world.tags().front().size;
+  const Eigen::Isometry3d optical_in_base = scenario.camera.camera_in_base.toIsometry() * OpticalFrameInBodyFrame();
+  // Robot pose: camera `range` from the wall.
+  const double base_x = range - scenario.camera.camera_in_base.x;
+  std::vector<Frame> frames = {RenderFrame(scenario, world, scenario.camera.calibration, base_x),
+                               RenderFrame(scenario, world, LoadCameraCalibration(calibration_1080), base_x)};
+
+  for (const Frame& frame : frames) {
+    if (frames_dir.empty()) break;
+    const std::string path = frames_dir + "/tag_detection_bench_" + frame.name + ".png";
+    if (!cv::imwrite(path, frame.image)) throw std::runtime_error("cannot write " + path);
+    std::printf("frame written: %s\n", path.c_str());
+  }
+
+  if (!profile.empty()) {
+    const std::vector<double> p = ParseList(profile);
+    const Frame& frame = p.size() > 2 && p[2] > 800 ? frames[1] : frames[0];
+    const double sigma = p.size() > 3 ? p[3] : 0.0;
+    std::fprintf(stderr, "profiling %s, quad_decimate %.2f, %d threads, quad_sigma %.2f: Ctrl-C to stop\n",
+                 frame.name.c_str(), p[0], static_cast<int>(p[1]), sigma);
+    for (;;) Run(frame, optical_in_base, p[0], sigma, static_cast<int>(p[1]), 1000, tag_size);
+  }
+
+  char host[256] = "";
+  gethostname(host, sizeof(host) - 1);
+  std::printf("tag_detection_bench: %s, %ld online CPUs (%s), load average %s\n", CpuModel().c_str(),
+              sysconf(_SC_NPROCESSORS_ONLN), host, LoadAverage().c_str());
+  std::printf("frames: %s world, %zu tags of %.2f m, camera %.1f m from them, %d repetitions (+3 warm-up)\n",
+              scenario.name.c_str(), world.tags().size(), tag_size, range, reps);
+  std::printf("%-10s %8s %6s %7s %5s | %-15s | %-15s | %-15s\n", "frame", "decimate", "sigma", "threads", "tags",
+              "total med/p95", "detect med/p95", "pose med/p95");
+  for (const Frame& frame : frames) {
+    for (double sigma : sigmas) {
+      for (double decimate : decimates) {
+        for (double th : threads) {
+          const Timing t = Run(frame, optical_in_base, decimate, sigma, static_cast<int>(th), reps, tag_size);
+          std::printf("%-10s %8.2f %6.2f %7d %5zu | %6.2f / %6.2f | %6.2f / %6.2f | %6.3f / %6.3f  ms\n",
+                      frame.name.c_str(), decimate, sigma, static_cast<int>(th), t.detections, t.total.median,
+                      t.total.p95, t.detect.median, t.detect.p95, t.estimate.median, t.estimate.p95);
+          if (frame.calibration.height == 720 && decimate == 2.0 && static_cast<int>(th) == 2) {
+            std::printf("  goal (1280x720, two tags, 2 threads, median <= 15 ms) at quad_decimate 2, quad_sigma %.2f: "
+                        "%.2f ms %s\n",
+                        sigma, t.total.median, t.total.median <= 15.0 ? "PASS" : "FAIL");
+          }
+        }
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace bench
+}  // namespace tag_amcl
+
+int main(int argc, char** argv) {
+  try {
+    return tag_amcl::bench::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tag_detection_bench: %s\n", e.what());
+    return 1;
+  }
+}
