@@ -64,6 +64,10 @@ FeatureMap::FeatureMap(const FeatureGrid& grid, std::vector<LineSegment> lines, 
     line_sin_.push_back(std::sin(l.alpha));
     line_c_.push_back(l.c);
   }
+  for (const MapPoint& p : points_) {
+    point_x_.push_back(p.position.x());
+    point_y_.push_back(p.position.y());
+  }
   index();
 }
 

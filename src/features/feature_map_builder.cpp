@@ -42,6 +42,9 @@ std::vector<std::string> ValidateFeatureMapBuildParams(const FeatureMapBuildPara
   if (!(p.corner_min_angle > 0.0 && p.corner_min_angle <= M_PI / 2)) {
     errors.push_back(prefix + "corner_min_angle (" + FormatNumber(p.corner_min_angle) + ") must be in (0, pi/2]");
   }
+  if (!(p.face_offset >= 0.0 && p.face_offset <= 0.5)) {
+    errors.push_back(prefix + "face_offset (" + FormatNumber(p.face_offset) + ") must be in [0, 0.5]");
+  }
   if (!(p.point_merge_distance >= 0.0)) {
     errors.push_back(prefix + "point_merge_distance (" + FormatNumber(p.point_merge_distance) + ") must be >= 0");
   }
@@ -52,7 +55,7 @@ std::vector<std::string> ValidateFeatureMapBuildParams(const FeatureMapBuildPara
   return errors;
 }
 
-void MapFacePoints(const OccupancyMap& map, LinePointSet* points) {
+void MapFacePoints(const OccupancyMap& map, LinePointSet* points, double face_offset) {
   points->clear();
   const double res = map.resolution();
   const Pose2& o = map.origin();
@@ -69,7 +72,7 @@ void MapFacePoints(const OccupancyMap& map, LinePointSet* points) {
         // Grid direction towards the free neighbour, in the map frame.
         const double gx = kDi[k], gy = kDj[k];
         const double fx = co * gx - so * gy, fy = so * gx + co * gy;
-        points->add(cx + 0.5 * res * fx, cy + 0.5 * res * fy, -fx, -fy, res);
+        points->add(cx + face_offset * res * fx, cy + face_offset * res * fy, -fx, -fy, res);
       }
     }
   }
@@ -86,7 +89,7 @@ FeatureMap BuildFeatureMap(const OccupancyMap& map, const FeatureMapBuildParams&
   }
   const double res = map.resolution();
   LinePointSet faces;
-  MapFacePoints(map, &faces);
+  MapFacePoints(map, &faces, params.face_offset);
   HoughLineExtractor extractor(ResolveLineParams(params.lines, res));
   std::vector<LineSegment> lines;
   extractor.extract(faces, &lines);

@@ -5,14 +5,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "tag_amcl/features/line_fit.h"
-
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/features/line_fit.h"
 
 namespace tag_amcl {
 namespace {
-
-std::string Num(double v) { return FormatNumber(v); }
 
 // A Hough cell that yielded nothing: never a peak again, whatever is voted.
 constexpr int kSuppressed = INT_MIN / 2;
@@ -23,7 +20,7 @@ std::vector<std::string> ValidateHoughLineExtractorParams(const HoughLineExtract
                                                           const std::string& prefix) {
   std::vector<std::string> errors;
   auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0)) errors.push_back(prefix + name + " (" + Num(v) + ") must be > 0");
+    if (!(v > 0.0)) errors.push_back(prefix + name + " (" + FormatNumber(v) + ") must be > 0");
   };
   positive("angle_resolution", p.angle_resolution);
   positive("rho_resolution", p.rho_resolution);
@@ -31,16 +28,16 @@ std::vector<std::string> ValidateHoughLineExtractorParams(const HoughLineExtract
   positive("split_gap_min", p.split_gap_min);
   positive("split_gap_samples", p.split_gap_samples);
   if (!(p.angle_resolution <= 0.2)) {
-    errors.push_back(prefix + "angle_resolution (" + Num(p.angle_resolution) + ") must be <= 0.2 rad");
+    errors.push_back(prefix + "angle_resolution (" + FormatNumber(p.angle_resolution) + ") must be <= 0.2 rad");
   }
   if (!(p.min_facing_cos >= 0.0 && p.min_facing_cos < 1.0)) {
-    errors.push_back(prefix + "min_facing_cos (" + Num(p.min_facing_cos) + ") must be in [0, 1)");
+    errors.push_back(prefix + "min_facing_cos (" + FormatNumber(p.min_facing_cos) + ") must be in [0, 1)");
   }
-  if (p.min_votes < 2) errors.push_back(prefix + "min_votes (" + Num(p.min_votes) + ") must be >= 2");
-  if (p.min_points < 2) errors.push_back(prefix + "min_points (" + Num(p.min_points) + ") must be >= 2");
-  if (!(p.min_length >= 0.0)) errors.push_back(prefix + "min_length (" + Num(p.min_length) + ") must be >= 0");
-  if (!(p.sigma_floor >= 0.0)) errors.push_back(prefix + "sigma_floor (" + Num(p.sigma_floor) + ") must be >= 0");
-  if (p.max_lines < 1) errors.push_back(prefix + "max_lines (" + Num(p.max_lines) + ") must be >= 1");
+  if (p.min_votes < 2) errors.push_back(prefix + "min_votes (" + FormatNumber(p.min_votes) + ") must be >= 2");
+  if (p.min_points < 2) errors.push_back(prefix + "min_points (" + FormatNumber(p.min_points) + ") must be >= 2");
+  if (!(p.min_length >= 0.0)) errors.push_back(prefix + "min_length (" + FormatNumber(p.min_length) + ") must be >= 0");
+  if (!(p.sigma_floor >= 0.0)) errors.push_back(prefix + "sigma_floor (" + FormatNumber(p.sigma_floor) + ") must be >= 0");
+  if (p.max_lines < 1) errors.push_back(prefix + "max_lines (" + FormatNumber(p.max_lines) + ") must be >= 1");
   return errors;
 }
 
@@ -52,6 +49,7 @@ HoughLineExtractor::HoughLineExtractor(const HoughLineExtractorParams& params) :
     throw std::invalid_argument(all);
   }
   n_theta_ = static_cast<int>(std::ceil(2.0 * M_PI / params_.angle_resolution));
+  half_facing_ = std::acos(params_.min_facing_cos);
   cos_.resize(n_theta_);
   sin_.resize(n_theta_);
   for (int k = 0; k < n_theta_; ++k) {
@@ -64,15 +62,15 @@ HoughLineExtractor::HoughLineExtractor(const HoughLineExtractorParams& params) :
 void HoughLineExtractor::vote(int i, int sign) {
   const LinePointSet& p = *points_;
   const double px = p.x[i] - origin_x_, py = p.y[i] - origin_y_;
-  // Normals the point faces: within acos(min_facing_cos) of its facing.
+  // Normals the point faces: within half_facing_ of its facing.
   const double step = 2.0 * M_PI / n_theta_;
   const double facing = std::atan2(p.facing_y[i], p.facing_x[i]);
-  const double half = std::acos(params_.min_facing_cos);
-  const int k0 = static_cast<int>(std::ceil((facing - half) / step));
-  const int k1 = static_cast<int>(std::floor((facing + half) / step));
+  const int k0 = static_cast<int>(std::ceil((facing - half_facing_) / step));
+  const int k1 = static_cast<int>(std::floor((facing + half_facing_) / step));
   const double inv_res = 1.0 / params_.rho_resolution;
-  for (int kk = k0; kk <= k1; ++kk) {
-    const int k = ((kk % n_theta_) + n_theta_) % n_theta_;
+  int k = ((k0 % n_theta_) + n_theta_) % n_theta_;
+  for (int kk = k0; kk <= k1; ++kk, ++k) {
+    if (k == n_theta_) k = 0;
     const double rho = px * cos_[k] + py * sin_[k];
     const int b = static_cast<int>((rho - rho_min_) * inv_res);
     if (b < 0 || b >= n_rho_) continue;

@@ -140,10 +140,11 @@ double LandmarkWeighting::pointMahalanobis2(const PreparedPoint& m, double x, do
   double best_d2 = params_.gate_chi2;
   int i, j;
   if (!map_.cellOf(x + c * m.x - s * m.y, y + s * m.x + c * m.y, &i, &j)) return best_d2;
-  const std::vector<MapPoint>& points = map_.points();
+  const double* point_x = map_.pointX();
+  const double* point_y = map_.pointY();
   for (const int k : map_.pointCandidates(map_.cellIndex(i, j))) {
     // Predicted in base_link: R^T (q - t).
-    const double qx = points[k].position.x() - x, qy = points[k].position.y() - y;
+    const double qx = point_x[k] - x, qy = point_y[k] - y;
     const double dx = m.x - (c * qx + s * qy), dy = m.y - (-s * qx + c * qy);
     const double d2 = m.i_xx * dx * dx + 2.0 * m.i_xy * dx * dy + m.i_yy * dy * dy;
     if (d2 < best_d2) {

@@ -1,5 +1,6 @@
 #include "tag_amcl/features/line_point_set.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tag_amcl {

@@ -116,7 +116,11 @@ HeadingCorrection MainDirectionEstimator::estimate(const std::vector<LineSegment
   correlation_.assign(2 * max_shift + 1, 0.0);
   for (int s = -max_shift; s <= max_shift; ++s) {
     double sum = 0.0;
-    for (int k = 0; k < n_bins_; ++k) sum += scan_hist_[k] * map_hist_[((k + s) % n_bins_ + n_bins_) % n_bins_];
+    int j = (s % n_bins_ + n_bins_) % n_bins_;
+    for (int k = 0; k < n_bins_; ++k, ++j) {
+      if (j == n_bins_) j = 0;
+      sum += scan_hist_[k] * map_hist_[j];
+    }
     correlation_[s + max_shift] = sum;
   }
   const int best = static_cast<int>(std::max_element(correlation_.begin(), correlation_.end()) - correlation_.begin());

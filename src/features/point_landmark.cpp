@@ -6,37 +6,31 @@
 #include "tag_amcl/common/format_number.h"
 
 namespace tag_amcl {
-namespace {
-
-std::string Num(double v) { return FormatNumber(v); }
-
-}  // namespace
-
 std::vector<std::string> ValidatePointLandmarkParams(const PointLandmarkParams& p, const std::string& prefix) {
   std::vector<std::string> errors;
-  if (!(p.bearing_sigma > 0.0)) errors.push_back(prefix + "bearing_sigma (" + Num(p.bearing_sigma) + ") must be > 0");
+  if (!(p.bearing_sigma > 0.0)) errors.push_back(prefix + "bearing_sigma (" + FormatNumber(p.bearing_sigma) + ") must be > 0");
   if (!(p.segment_margin >= 0.0)) {
-    errors.push_back(prefix + "segment_margin (" + Num(p.segment_margin) + ") must be >= 0");
+    errors.push_back(prefix + "segment_margin (" + FormatNumber(p.segment_margin) + ") must be >= 0");
   }
   if (!(p.segment_margin_angle >= 0.0)) {
-    errors.push_back(prefix + "segment_margin_angle (" + Num(p.segment_margin_angle) + ") must be >= 0");
+    errors.push_back(prefix + "segment_margin_angle (" + FormatNumber(p.segment_margin_angle) + ") must be >= 0");
   }
   if (!(p.occlusion_angle >= 0.0)) {
-    errors.push_back(prefix + "occlusion_angle (" + Num(p.occlusion_angle) + ") must be >= 0");
+    errors.push_back(prefix + "occlusion_angle (" + FormatNumber(p.occlusion_angle) + ") must be >= 0");
   }
   if (!(p.occlusion_margin >= 0.0)) {
-    errors.push_back(prefix + "occlusion_margin (" + Num(p.occlusion_margin) + ") must be >= 0");
+    errors.push_back(prefix + "occlusion_margin (" + FormatNumber(p.occlusion_margin) + ") must be >= 0");
   }
   if (!(p.occlusion_fraction >= 0.0 && p.occlusion_fraction < 1.0)) {
-    errors.push_back(prefix + "occlusion_fraction (" + Num(p.occlusion_fraction) + ") must be in [0, 1)");
+    errors.push_back(prefix + "occlusion_fraction (" + FormatNumber(p.occlusion_fraction) + ") must be in [0, 1)");
   }
   if (!(p.on_line_distance >= 0.0)) {
-    errors.push_back(prefix + "on_line_distance (" + Num(p.on_line_distance) + ") must be >= 0");
+    errors.push_back(prefix + "on_line_distance (" + FormatNumber(p.on_line_distance) + ") must be >= 0");
   }
   if (!(p.min_incidence_cos > 0.0 && p.min_incidence_cos <= 1.0)) {
-    errors.push_back(prefix + "min_incidence_cos (" + Num(p.min_incidence_cos) + ") must be in (0, 1]");
+    errors.push_back(prefix + "min_incidence_cos (" + FormatNumber(p.min_incidence_cos) + ") must be in (0, 1]");
   }
-  if (!(p.max_range > 0.0)) errors.push_back(prefix + "max_range (" + Num(p.max_range) + ") must be > 0");
+  if (!(p.max_range > 0.0)) errors.push_back(prefix + "max_range (" + FormatNumber(p.max_range) + ") must be > 0");
   return errors;
 }
 

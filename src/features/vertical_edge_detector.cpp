@@ -7,46 +7,39 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/angles.h"
-
 #include "tag_amcl/common/format_number.h"
 
 namespace tag_amcl {
-namespace {
-
-std::string Num(double v) { return FormatNumber(v); }
-
-}  // namespace
-
 std::vector<std::string> ValidateVerticalEdgeDetectorParams(const VerticalEdgeDetectorParams& p,
                                                             const std::string& prefix) {
   std::vector<std::string> errors;
   auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0)) errors.push_back(prefix + name + " (" + Num(v) + ") must be > 0");
+    if (!(v > 0.0)) errors.push_back(prefix + name + " (" + FormatNumber(v) + ") must be > 0");
   };
   positive("azimuth_resolution", p.azimuth_resolution);
   positive("gradient_threshold", p.gradient_threshold);
   if (!(p.annulus_margin >= 0.0)) {
-    errors.push_back(prefix + "annulus_margin (" + Num(p.annulus_margin) + ") must be >= 0");
+    errors.push_back(prefix + "annulus_margin (" + FormatNumber(p.annulus_margin) + ") must be >= 0");
   }
   if (!(p.min_elevation < p.max_elevation)) {
-    errors.push_back(prefix + "min_elevation (" + Num(p.min_elevation) + ") must be < max_elevation (" +
-                     Num(p.max_elevation) + ")");
+    errors.push_back(prefix + "min_elevation (" + FormatNumber(p.min_elevation) + ") must be < max_elevation (" +
+                     FormatNumber(p.max_elevation) + ")");
   }
   if (!(p.max_along_cos > 0.0 && p.max_along_cos <= 1.0)) {
-    errors.push_back(prefix + "max_along_cos (" + Num(p.max_along_cos) + ") must be in (0, 1]");
+    errors.push_back(prefix + "max_along_cos (" + FormatNumber(p.max_along_cos) + ") must be in (0, 1]");
   }
   if (!(p.peak_window >= p.azimuth_resolution)) {
-    errors.push_back(prefix + "peak_window (" + Num(p.peak_window) + ") must be >= azimuth_resolution (" +
-                     Num(p.azimuth_resolution) + ")");
+    errors.push_back(prefix + "peak_window (" + FormatNumber(p.peak_window) + ") must be >= azimuth_resolution (" +
+                     FormatNumber(p.azimuth_resolution) + ")");
   }
   if (!(p.min_separation >= p.azimuth_resolution)) {
-    errors.push_back(prefix + "min_separation (" + Num(p.min_separation) +
-                     ") must be >= azimuth_resolution (" + Num(p.azimuth_resolution) + ")");
+    errors.push_back(prefix + "min_separation (" + FormatNumber(p.min_separation) +
+                     ") must be >= azimuth_resolution (" + FormatNumber(p.azimuth_resolution) + ")");
   }
   if (!(p.min_confidence >= 0.0 && p.min_confidence <= 1.0)) {
-    errors.push_back(prefix + "min_confidence (" + Num(p.min_confidence) + ") must be in [0, 1]");
+    errors.push_back(prefix + "min_confidence (" + FormatNumber(p.min_confidence) + ") must be in [0, 1]");
   }
-  if (p.max_edges < 1) errors.push_back(prefix + "max_edges (" + Num(p.max_edges) + ") must be >= 1");
+  if (p.max_edges < 1) errors.push_back(prefix + "max_edges (" + FormatNumber(p.max_edges) + ") must be >= 1");
   return errors;
 }
 
@@ -62,8 +55,8 @@ VerticalEdgeDetector::VerticalEdgeDetector(const VerticalEdgeDetectorParams& par
   const OmniCameraCalibration& c = calibration_;
   const double r_lo = c.r_min + params_.annulus_margin, r_hi = c.r_max - params_.annulus_margin;
   if (!(r_lo < r_hi)) {
-    throw std::invalid_argument("edges.annulus_margin (" + Num(params_.annulus_margin) +
-                                ") leaves nothing of the annulus [" + Num(c.r_min) + ", " + Num(c.r_max) + "]");
+    throw std::invalid_argument("edges.annulus_margin (" + FormatNumber(params_.annulus_margin) +
+                                ") leaves nothing of the annulus [" + FormatNumber(c.r_min) + ", " + FormatNumber(c.r_max) + "]");
   }
   const int u0 = std::max(0, static_cast<int>(std::floor(c.cx - r_hi)) - 1);
   const int v0 = std::max(0, static_cast<int>(std::floor(c.cy - r_hi)) - 1);
@@ -100,7 +93,7 @@ VerticalEdgeDetector::VerticalEdgeDetector(const VerticalEdgeDetectorParams& par
   }
   if (table_.empty()) {
     throw std::invalid_argument("edges: no pixel of the annulus sees elevations in [" +
-                                Num(params_.min_elevation) + ", " + Num(params_.max_elevation) + "] rad");
+                                FormatNumber(params_.min_elevation) + ", " + FormatNumber(params_.max_elevation) + "] rad");
   }
   bin_start_.assign(n_bins_ + 1, 0);
   for (const PixelEntry& e : table_) ++bin_start_[e.bin + 1];

@@ -86,11 +86,13 @@ class FeatureMap {
   FeatureIndexRange lineCandidates(int cell) const { return Range(line_near_, cell); }
   FeatureIndexRange pointCandidates(int cell) const { return Range(point_near_, cell); }
 
-  // Line parameters as flat arrays for the per-particle loop.
+  // Line parameters and point positions as flat arrays for the per-particle loop.
   const double* lineAlpha() const { return line_alpha_.data(); }
   const double* lineCos() const { return line_cos_.data(); }
   const double* lineSin() const { return line_sin_.data(); }
   const double* lineC() const { return line_c_.data(); }
+  const double* pointX() const { return point_x_.data(); }
+  const double* pointY() const { return point_y_.data(); }
 
  private:
   // Compressed rows: cell k holds ids[start[k] .. start[k + 1]).
@@ -110,7 +112,7 @@ class FeatureMap {
   std::vector<LineSegment> lines_;
   std::vector<MapPoint> points_;
   CellLists line_cells_, point_cells_, line_near_, point_near_;
-  std::vector<double> line_alpha_, line_cos_, line_sin_, line_c_;
+  std::vector<double> line_alpha_, line_cos_, line_sin_, line_c_, point_x_, point_y_;
 };
 
 }  // namespace tag_amcl

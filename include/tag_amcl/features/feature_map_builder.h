@@ -31,6 +31,13 @@ struct FeatureMapBuildParams {
   double corner_min_angle = 30.0 * M_PI / 180.0;  // rad
   bool line_end_points = true;  // a segment end that is no corner is a point too (a wall's end)
   double point_merge_distance = 0.08;  // m, given vertical edges this close to a point are the same point
+  // Where a wall is taken to be within its boundary cell, as a fraction of
+  // the cell from its centre towards the free neighbour: 0.5 is the face
+  // (maps whose walls lie on cell boundaries, as the simulator ray-casts
+  // them); 0 is the centre (maps rasterised from laser hits, as SLAM makes
+  // them: a hit lies anywhere in its cell, on average at the centre; see
+  // docs/features.md for the measured offset on the Intel and ACES maps).
+  double face_offset = 0.5;
 
   static HoughLineExtractorParams DefaultMapLineParams() {
     HoughLineExtractorParams p;
@@ -51,9 +58,11 @@ struct FeatureMapBuildParams {
 std::vector<std::string> ValidateFeatureMapBuildParams(const FeatureMapBuildParams& params,
                                                        const std::string& prefix = "feature_map.");
 
-// Midpoints of the faces between an occupied cell and a free 4-neighbour,
-// in the map frame, facing into the occupied cell; spacing = resolution.
-void MapFacePoints(const OccupancyMap& map, LinePointSet* points);
+// One point per face between an occupied cell and a free 4-neighbour, in the
+// map frame, `face_offset` cells from the occupied cell's centre towards the
+// free one (0.5: the face's midpoint), facing into the occupied cell;
+// spacing = resolution.
+void MapFacePoints(const OccupancyMap& map, LinePointSet* points, double face_offset = 0.5);
 
 // Throws std::invalid_argument for bad parameters or an empty map.
 FeatureMap BuildFeatureMap(const OccupancyMap& map, const FeatureMapBuildParams& params,

@@ -20,6 +20,8 @@
 // the Hough part is a few dozen lines, and the regression gives the
 // parameters' covariance that the weighting (eq. 3) needs.
 
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "tag_amcl/features/line_point_set.h"
@@ -74,6 +76,7 @@ class HoughLineExtractor {
 
   const HoughLineExtractorParams params_;
   int n_theta_ = 0;
+  double half_facing_ = 0.0;  // rad, acos(min_facing_cos)
   std::vector<double> cos_, sin_;
   // Per call.
   const LinePointSet* points_ = nullptr;

@@ -19,7 +19,7 @@ namespace tag_amcl {
 
 struct LineSegment {
   double alpha = 0.0;  // rad, direction of the normal, in [-pi, pi)
-  double c = 0.0;      // m, signed distance of the frame's origin to the line along -normal
+  double c = 0.0;      // m, x cos(alpha) + y sin(alpha) on the line: the distance when the origin is on the free side
   // Endpoints: the extreme inliers projected onto the line.
   Eigen::Vector2d start = Eigen::Vector2d::Zero();
   Eigen::Vector2d end = Eigen::Vector2d::Zero();

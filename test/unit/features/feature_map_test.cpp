@@ -133,6 +133,18 @@ TEST(FeatureMapBuilderTest, RoomWithPillarGivesItsWallsAndCorners) {
   EXPECT_EQ(map.grid().origin.x, occupancy.origin().x);
 }
 
+TEST(FeatureMapBuilderTest, FaceOffsetZeroPutsWallsOnTheCellCentres) {
+  // For maps rasterised from laser hits (SLAM): the wall through the boundary cells' centres.
+  const OccupancyMap occupancy = testing::BoxRoomMap(0.0, 0.0, 6.0, 4.0);
+  FeatureMapBuildParams params;
+  params.face_offset = 0.0;
+  const FeatureMap map = BuildFeatureMap(occupancy, params);
+  EXPECT_TRUE(HasLine(map, -M_PI / 2, 0.025, {0, -0.025}, {6, -0.025}));
+  EXPECT_TRUE(HasLine(map, 0.0, 6.025, {6.025, 0}, {6.025, 4}));
+  params.face_offset = 0.7;
+  EXPECT_EQ(ValidateFeatureMapBuildParams(params).at(0), "feature_map.face_offset (0.7) must be in [0, 0.5]");
+}
+
 TEST(FeatureMapBuilderTest, ThinWallHasTwoFacesAndGivenEdgesArePoints) {
   // A one-cell wall across the room of testing::RoomMap (x = 4.5 m, y 2.5..3.9): free on both sides.
   const OccupancyMap occupancy = testing::RoomMap();

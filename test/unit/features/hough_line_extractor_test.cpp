@@ -109,7 +109,8 @@ TEST(HoughLineExtractorTest, RecoversKnownWallsFromNoisyScans) {
               Deg(worst_alpha), 1000.0 * worst_c);
 }
 
-TEST(HoughLineExtractorTest, SpreadOnLongWallsAgainstThePaper) {
+// sd(alpha), sd(c) of a long corridor wall over many noisy scans of `laser`.
+void ExpectLongWallSpread(const S300& laser, const char* name) {
   // A corridor 2 m wide; the robot 0.8 m from the right wall, looking along it.
   const std::vector<Wall> walls = {{{-20, 0}, {20, 0}}, {{-20, 2}, {20, 2}}};
   const Pose2 base(0.0, 0.8, 0.05);
@@ -119,7 +120,7 @@ TEST(HoughLineExtractorTest, SpreadOnLongWallsAgainstThePaper) {
   int n = 0;
   const LineSegment truth = testing::TrueLine(walls[0], base);
   for (int t = 0; t < trials; ++t) {
-    const std::vector<LineSegment> lines = Extract(testing::ScanWalls(walls, base, S300{}, &rng));
+    const std::vector<LineSegment> lines = Extract(testing::ScanWalls(walls, base, laser, &rng));
     const LineSegment* l = Match(lines, truth);
     ASSERT_NE(l, nullptr);
     const double da = AngleDiff(l->alpha, truth.alpha), dc = l->c - truth.c;
@@ -132,16 +133,26 @@ TEST(HoughLineExtractorTest, SpreadOnLongWallsAgainstThePaper) {
     ++n;
   }
   const double sd_a = std::sqrt(s_aa / n - std::pow(s_a / n, 2)), sd_c = std::sqrt(s_cc / n - std::pow(s_c / n, 2));
-  std::printf("[ lines    ] long wall (range 10 m, S300 0.5 deg, sigma 1 cm), %d scans: sd(alpha) %.4f deg, "
+  std::printf("[ lines    ] long wall, %s, sigma 1 cm, points to 10 m, %d scans: sd(alpha) %.4f deg, "
               "sd(c) %.2f mm; reported %.4f deg, %.2f mm; bias %.4f deg, %.2f mm "
-              "(paper, LMS200 1 deg: <= 0.4 deg, <= 5 mm)\n",
-              n, Deg(sd_a), 1000 * sd_c, Deg(std::sqrt(reported_a / n)), 1000 * std::sqrt(reported_c / n),
+              "(paper, LMS200: <= 0.4 deg, <= 5 mm)\n",
+              name, n, Deg(sd_a), 1000 * sd_c, Deg(std::sqrt(reported_a / n)), 1000 * std::sqrt(reported_c / n),
               Deg(s_a / n), 1000 * s_c / n);
   EXPECT_LT(Deg(sd_a), 0.4);
   EXPECT_LT(sd_c, 0.005);
   // The reported standard deviations describe the real spread (within 30 %).
   EXPECT_NEAR(std::sqrt(reported_a / n), sd_a, 0.3 * sd_a);
   EXPECT_NEAR(std::sqrt(reported_c / n), sd_c, 0.3 * sd_c);
+}
+
+TEST(HoughLineExtractorTest, SpreadOnLongWallsAgainstThePaper) {
+  ExpectLongWallSpread(S300{}, "S300 270 deg / 0.5 deg");
+  S300 lms200;  // the paper's SICK LMS 200: 180 deg in 1 deg steps
+  lms200.angle_min = -M_PI / 2;
+  lms200.angle_increment = M_PI / 180;
+  lms200.beams = 181;
+  lms200.laser_in_base = Pose2();
+  ExpectLongWallSpread(lms200, "LMS200 180 deg / 1 deg");
 }
 
 TEST(HoughLineExtractorTest, DoorwaySplitsACollinearWall) {

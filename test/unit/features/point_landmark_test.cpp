@@ -116,6 +116,32 @@ TEST(PointLandmarkTest, AnEdgeOnSomethingNearerThanTheLineGivesNoPoint) {
   EXPECT_EQ(points.size(), 1u);
 }
 
+TEST(PointLandmarkTest, WithoutACameraOrAFrameOnlyLines) {
+  const auto world = testing::PillarDoorWorld();
+  LaserSimParams laser_params;
+  const LaserSimulator laser(laser_params, *world);
+  LaserScan scan;
+  laser.scan(Pose2(2.5, 2.0, 0.3), nullptr, &scan.ranges);
+  scan.angle_min = laser_params.angle_min;
+  scan.angle_increment = laser_params.angle_increment;
+  scan.range_min = laser_params.range_min;
+  scan.range_max = laser_params.range_max;
+  scan.laser_in_base = laser.laserInBase();
+  LandmarkExtractor lines_only(LandmarkExtractorParams{});
+  EXPECT_FALSE(lines_only.hasCamera());
+  LandmarkObservation obs;
+  lines_only.extract(scan, nullptr, &obs);
+  EXPECT_GE(obs.lines.size(), 4u);
+  EXPECT_TRUE(obs.edges.empty());
+  EXPECT_TRUE(obs.points.empty());
+  const OmniCameraModel model(LoadOmniCameraCalibration(testing::OmniCalibrationFile()));
+  LandmarkExtractor with_camera(LandmarkExtractorParams{}, &model);
+  const cv::Mat no_frame;
+  with_camera.extract(scan, &no_frame, &obs);
+  EXPECT_GE(obs.lines.size(), 4u);
+  EXPECT_TRUE(obs.points.empty());
+}
+
 TEST(PointLandmarkTest, SimulatedScanAndImageGiveTheWorldsEdgesWithin2cm) {
   const auto world = testing::PillarDoorWorld();
   const OmniCameraCalibration calibration = LoadOmniCameraCalibration(testing::OmniCalibrationFile());

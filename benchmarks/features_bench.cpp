@@ -1,0 +1,248 @@
+// features_bench: cost of the landmark features (Siemiątkowska; issue 6) on
+// the `corridor` world, single thread, on the machine it runs on:
+//   lines      Hough + regression of one S300 scan (541 beams)
+//   edges      radial edges of one 640x480 omnicamera frame
+//   points     edges met with lines
+//   weighting  eq. 3 for N particles (prepare + log-likelihood, and the
+//              whole reweight with exp and normalisation)
+//   heading    main-direction histogram + cross-correlation
+//   map        building the feature map of the corridor (and of the Intel
+//              map when ../shared/data is there)
+// Goals (issue 6): edges <= 10 ms per frame, weighting <= 1 ms at 2000.
+//
+// Usage: features_bench [--reps R] [--particles N] [--root PACKAGE_DIR]
+// (the package is found from the executable's catkin workspace by default).
+
+#include <limits.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "tag_amcl/common/random.h"
+#include "tag_amcl/features/feature_map_builder.h"
+#include "tag_amcl/features/landmark_extractor.h"
+#include "tag_amcl/features/landmark_weighting.h"
+#include "tag_amcl/features/main_direction.h"
+#include "tag_amcl/map/map_loader.h"
+#include "tag_amcl/sim/laser_simulator.h"
+#include "tag_amcl/sim/omni_camera_renderer.h"
+#include "tag_amcl/sim/scenario_loader.h"
+
+namespace tag_amcl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Stats {
+  double median = 0.0, p95 = 0.0;  // ms
+};
+
+Stats Summarise(std::vector<double> ms) {
+  std::sort(ms.begin(), ms.end());
+  Stats s;
+  if (ms.empty()) return s;
+  s.median = ms[ms.size() / 2];
+  s.p95 = ms[std::min(ms.size() - 1, static_cast<size_t>(std::ceil(0.95 * ms.size())) - 1)];
+  return s;
+}
+
+// Times `work(k)` for k = 0 .. reps - 1 (each call one repetition).
+Stats Time(int reps, const std::function<void(int)>& work) {
+  std::vector<double> ms;
+  for (int k = 0; k < reps; ++k) {
+    const auto t0 = Clock::now();
+    work(k);
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  return Summarise(ms);
+}
+
+void Report(const char* name, const Stats& s, double goal_ms = -1.0) {
+  std::printf("%-44s median %8.3f ms   p95 %8.3f ms", name, s.median, s.p95);
+  if (goal_ms > 0.0) std::printf("   goal <= %.1f ms: %s", goal_ms, s.median <= goal_ms ? "PASS" : "FAIL");
+  std::printf("\n");
+}
+
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  }
+  return "unknown CPU";
+}
+
+// The package's source: <workspace>/src/tag_amcl for <workspace>/devel/lib/tag_amcl/features_bench.
+std::string PackageDirOfExecutable() {
+  char exe[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (n <= 0) return ".";
+  std::string path(exe, static_cast<size_t>(n));
+  for (int up = 0; up < 4; ++up) path = path.substr(0, path.find_last_of('/'));
+  char resolved[PATH_MAX];
+  if (!realpath((path + "/src/tag_amcl").c_str(), resolved)) return ".";
+  return resolved;
+}
+
+int Main(int argc, char** argv) {
+  int reps = 200, n_particles = 2000;
+  std::string root;
+  for (int k = 1; k < argc; ++k) {
+    if (!std::strcmp(argv[k], "--reps") && k + 1 < argc) reps = std::atoi(argv[++k]);
+    else if (!std::strcmp(argv[k], "--particles") && k + 1 < argc) n_particles = std::atoi(argv[++k]);
+    else if (!std::strcmp(argv[k], "--root") && k + 1 < argc) root = argv[++k];
+    else {
+      std::fprintf(stderr, "usage: features_bench [--reps R] [--particles N] [--root PACKAGE_DIR]\n");
+      return 2;
+    }
+  }
+  if (root.empty()) root = PackageDirOfExecutable();
+  if (reps < 1 || n_particles < 1) {
+    std::fprintf(stderr, "features_bench: --reps and --particles must be >= 1\n");
+    return 2;
+  }
+  std::printf("features_bench on %s, single thread, %d repetitions\n", CpuModel().c_str(), reps);
+
+  const Scenario scenario = LoadScenario(root + "/scenarios/corridor.yaml");
+  const World world(scenario.world, LoadMapFromYaml(scenario.world.map_yaml));
+  const LaserSimulator laser(scenario.laser, world);
+  const OmniCameraModel omni_model(scenario.omnicam.calibration);
+  OmniCameraRenderer renderer(scenario.omnicam.render, scenario.omnicam.calibration,
+                              scenario.omnicam.omnicam_in_base.toIsometry(), world);
+  const Pose2 omnicam_in_base(scenario.omnicam.omnicam_in_base.x, scenario.omnicam.omnicam_in_base.y,
+                              scenario.omnicam.omnicam_in_base.yaw);
+
+  // Inputs along the corridor's driven part (rendered once, not timed).
+  Rng rng(1);
+  const int n_inputs = 20;
+  std::vector<Pose2> poses;
+  std::vector<LaserScan> scans(n_inputs);
+  std::vector<cv::Mat> images(n_inputs);
+  for (int k = 0; k < n_inputs; ++k) {
+    poses.emplace_back(10.0 + 0.9 * k, 1.0 + 0.2 * std::sin(k), 0.05 * std::cos(1.7 * k));
+    LaserScan& s = scans[k];
+    laser.scan(poses[k], &rng, &s.ranges);
+    s.angle_min = scenario.laser.angle_min;
+    s.angle_increment = scenario.laser.angle_increment;
+    s.range_min = scenario.laser.range_min;
+    s.range_max = scenario.laser.range_max;
+    s.laser_in_base = laser.laserInBase();
+    renderer.render(poses[k], &rng, &images[k]);
+  }
+  std::printf("corridor world: scans of %zu beams, omnicamera %dx%d\n", scans[0].ranges.size(), images[0].cols,
+              images[0].rows);
+
+  LandmarkExtractorParams extractor_params;
+  LandmarkExtractor extractor(extractor_params, &omni_model, omnicam_in_base);
+  LinePointSet points;
+  HoughLineExtractor lines_only(extractor_params.lines);
+  std::vector<LineSegment> lines;
+  int line_count = 0;
+  Report("lines: Hough + regression, one scan", Time(reps, [&](int k) {
+           ScanToLinePoints(scans[k % n_inputs], extractor_params.scan, &points);
+           lines_only.extract(points, &lines);
+           line_count += static_cast<int>(lines.size());
+         }));
+  std::printf("%-44s %.1f\n", "  lines per scan", static_cast<double>(line_count) / reps);
+
+  VerticalEdgeDetector edges(extractor_params.edges, omni_model, omnicam_in_base);
+  std::vector<VerticalEdgeBearing> bearings;
+  int edge_count = 0;
+  Report("edges: Sobel + radial Hough, one frame", Time(reps, [&](int k) {
+           edges.detect(images[k % n_inputs], &bearings);
+           edge_count += static_cast<int>(bearings.size());
+         }), 10.0);
+  std::printf("%-44s %.1f (of %zu band pixels)\n", "  edges per frame", static_cast<double>(edge_count) / reps,
+              edges.bandPixels());
+
+  std::vector<LandmarkObservation> observations(n_inputs);
+  int point_count = 0;
+  Report("whole extraction (scan + frame + points)", Time(reps, [&](int k) {
+           extractor.extract(scans[k % n_inputs], &images[k % n_inputs], &observations[k % n_inputs]);
+           point_count += static_cast<int>(observations[k % n_inputs].points.size());
+         }));
+  std::printf("%-44s %.1f\n", "  point landmarks per update", static_cast<double>(point_count) / reps);
+
+  // The corridor's feature map, with the world's vertical edges (door frames).
+  std::vector<Eigen::Vector2d> vertical_edges;
+  for (const VerticalEdge& e : world.verticalEdges()) vertical_edges.emplace_back(e.x, e.y);
+  FeatureMap map;
+  Report("map: build the corridor feature map", Time(3, [&](int) {
+           map = BuildFeatureMap(world.map(), FeatureMapBuildParams{}, vertical_edges);
+         }));
+  std::printf("%-44s %zu lines, %zu points (with %zu world vertical edges given)\n", "  corridor feature map", map.lines().size(),
+              map.points().size(), vertical_edges.size());
+  const std::string intel = root + "/../shared/data/benchmark2d/intel/map.yaml";
+  if (std::ifstream(intel)) {
+    const OccupancyMap intel_map = LoadMapFromYaml(intel);
+    FeatureMap intel_features;
+    Report("map: build the Intel feature map", Time(3, [&](int) {
+             intel_features = BuildFeatureMap(intel_map, FeatureMapBuildParams{});
+           }));
+    std::printf("%-44s %zu lines, %zu points\n", "  Intel feature map", intel_features.lines().size(),
+                intel_features.points().size());
+  } else {
+    std::printf("map: Intel map not found at %s (skipped)\n", intel.c_str());
+  }
+
+  // Weighting: a tracking cloud around each pose.
+  LandmarkWeighting weighting(LandmarkWeightingParams{}, map);
+  ParticleSet particles(n_particles);
+  std::vector<double> ll(n_particles);
+  auto draw = [&](int k) {
+    particles.resize(n_particles);
+    const Pose2& p = poses[k % n_inputs];
+    for (int i = 0; i < n_particles; ++i) {
+      particles.setPose(i, Pose2(p.x + rng.gaussian(0.2), p.y + rng.gaussian(0.2), p.yaw + rng.gaussian(0.05)));
+    }
+    particles.setUniformWeights();
+  };
+  std::vector<double> ll_ms, reweight_ms;
+  int used = 0;
+  for (int k = 0; k < reps; ++k) {
+    draw(k);
+    const LandmarkObservation& obs = observations[k % n_inputs];
+    auto t0 = Clock::now();
+    used += weighting.prepare(obs);
+    weighting.computeLogLikelihood(particles, ll.data());
+    ll_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    t0 = Clock::now();
+    weighting.reweight(obs, &particles);
+    reweight_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  char name[96];
+  std::snprintf(name, sizeof(name), "weighting: log-likelihood, %d particles", n_particles);
+  Report(name, Summarise(ll_ms), n_particles == 2000 ? 1.0 : -1.0);
+  std::snprintf(name, sizeof(name), "weighting: reweight, %d particles", n_particles);
+  Report(name, Summarise(reweight_ms));
+  std::printf("%-44s %.1f\n", "  features used per update", static_cast<double>(used) / reps);
+
+  MainDirectionEstimator heading(MainDirectionParams{}, map);
+  Report("heading: main-direction correlation", Time(reps, [&](int k) {
+           const HeadingCorrection h = heading.estimate(observations[k % n_inputs].lines, poses[k % n_inputs]);
+           if (!std::isfinite(h.offset)) std::printf("!");
+         }));
+  return 0;
+}
+
+}  // namespace
+}  // namespace tag_amcl
+
+int main(int argc, char** argv) {
+  try {
+    return tag_amcl::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "features_bench: %s\n", e.what());
+    return 1;
+  }
+}
