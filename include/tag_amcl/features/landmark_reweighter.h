@@ -1,0 +1,144 @@
+#pragma once
+// The Siemiątkowska landmark measurement model as a ParticleReweighter
+// (filter/particle_reweighter.h): the core of the tag_amcl/LandmarkMeasurementModel
+// plugin (src/plugins/landmark_measurement_model.cpp) and of
+// `tag_amcl_sim_run --landmarks`. At every filter update it
+//   - extracts the features of the update's scan and of the latest
+//     omnicamera frame (laser lines, vertical-edge bearings, their
+//     intersections: LandmarkExtractor, VerticalEdgeDetector, point_landmark.h),
+//     once per scan, shared by the two calls below;
+//   - headingHint(): the walls' main directions cross-correlated with the
+//     map's around the filter's estimate (MainDirectionEstimator, the
+//     paper's Fig. 7-8) give the heading; the particles' yaw is then drawn
+//     around it with `heading_sigma` (§5: "the information about the main
+//     directions is taken into account during the propagation of the
+//     particles"). Offered only when the estimate is confident (the set's
+//     spread below heading_max_sigma_xy / _yaw): the correlation is taken
+//     around one position and one heading, which a spread-out set does not
+//     have;
+//   - reweight(): eq. 3 over lines and points (LandmarkWeighting).
+//
+// Frames: a frame and a scan are not taken at the same time (the
+// omnicamera runs at its own rate). Given the odometry at the frame's stamp,
+// the bearings are moved to the scan's time before they meet the scan's
+// lines: the camera's position and the bearings' axes at the frame's time,
+// expressed in base_link at the scan's time. Without it (odometry unknown)
+// they are used as they are, which at 0.4 m/s and 50 ms puts points 2 cm
+// off along the motion. Frames further than max_frame_age from the scan
+// (either side) are not used: lines only.
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "tag_amcl/features/feature_map.h"
+#include "tag_amcl/features/landmark_extractor.h"
+#include "tag_amcl/features/landmark_observation.h"
+#include "tag_amcl/features/landmark_weighting.h"
+#include "tag_amcl/features/main_direction.h"
+#include "tag_amcl/features/vertical_edge_detector.h"
+#include "tag_amcl/filter/particle_reweighter.h"
+#include "tag_amcl/sim/omni_camera_model.h"
+
+namespace tag_amcl {
+
+struct LandmarkReweighterParams {
+  LandmarkExtractorParams extractor;   // scan points, lines, edges, points
+  LandmarkWeightingParams weighting;   // eq. 3
+  MainDirectionParams main_direction;  // Fig. 7-8
+  bool use_omnicam = true;      // edges and point landmarks from frames (else lines only)
+  double max_frame_age = 0.25;  // s, |scan stamp - frame stamp| above this: frame not used
+  // Heading correction of the motion sampling (the paper's main directions).
+  bool heading_correction = true;
+  double heading_sigma = 1.0 * M_PI / 180.0;  // rad, particles' yaw spread around the measured heading
+  // Offered only while the set is this concentrated (the estimate is confident).
+  double heading_max_sigma_xy = 0.5;                   // m, each of sigma_x, sigma_y
+  double heading_max_sigma_yaw = 15.0 * M_PI / 180.0;  // rad
+};
+
+// One message per bad field, e.g. "heading_sigma (-1) must be >= 0"; the
+// components' fields under "lines.", "edges.", "points.", "weighting.",
+// "main_direction.".
+std::vector<std::string> ValidateLandmarkReweighterParams(const LandmarkReweighterParams& params);
+
+// What the last update did (diagnostics: the plugin's ~<name>/... topics, tools).
+struct LandmarkUpdateStats {
+  double stamp = 0.0;       // s, the scan's
+  int updates = 0;          // updates seen since construction (reweight() calls)
+  int reweighted_updates = 0;   // of which had usable features
+  int heading_hints = 0;        // hints given since construction
+  int lines = 0, edges = 0, points = 0;
+  int features_used = 0;    // by the weighting (lines + points)
+  bool frame_used = false;
+  double frame_age = -1.0;  // s, scan stamp - frame stamp (-1: no frame)
+  bool reweighted = false;
+  bool heading_valid = false;  // the main-direction estimate (whether offered or not)
+  bool heading_offered = false;
+  double heading_offset = 0.0;      // rad, measured heading - estimate's
+  double heading_confidence = 0.0;
+  double extract_ms = 0.0;  // wall time: extraction (scan + frame), weighting, heading
+  double weight_ms = 0.0;
+  double heading_ms = 0.0;
+};
+
+class LandmarkReweighter : public ParticleReweighter {
+ public:
+  // `map` is shared (kept). Throws std::invalid_argument with every
+  // validation message.
+  LandmarkReweighter(const LandmarkReweighterParams& params, std::shared_ptr<const FeatureMap> map,
+                     std::string name = "landmarks");
+
+  // The omnicamera (needed for edges and points): its calibration and the
+  // mirror's focus in base_link (axis vertical). Throws std::invalid_argument
+  // for a bad calibration or a band without pixels. May be called once the
+  // mount is known (a plugin that waits for tf).
+  void setOmniCamera(const OmniCameraCalibration& calibration, const Pose2& omnicam_in_base);
+  bool hasOmniCamera() const { return edge_detector_ != nullptr; }
+
+  // The latest frame (mono8 or bgr8 of the calibrated size; copied).
+  // odom_at_stamp: base_link in odom at the frame's stamp, to move its
+  // bearings to the scan's time; nullptr when unknown. Ignored without a
+  // camera or with use_omnicam false.
+  void setOmniFrame(const cv::Mat& image, double stamp, const Pose2* odom_at_stamp = nullptr);
+
+  bool headingHint(const ReweightContext& context, const ParticleSet& particles, HeadingHint* hint) override;
+  bool reweight(const ReweightContext& context, ParticleSet* particles) override;
+  std::string name() const override { return name_; }
+
+  const LandmarkReweighterParams& params() const { return params_; }
+  const FeatureMap& featureMap() const { return *map_; }
+  const LandmarkUpdateStats& lastUpdate() const { return stats_; }
+  // The features of the last scan seen (base_link at the scan's time).
+  const LandmarkObservation& lastObservation() const { return observation_; }
+
+ private:
+  // Extracts the features of context's scan unless already done for it.
+  void observe(const ReweightContext& context);
+
+  const LandmarkReweighterParams params_;
+  const std::string name_;
+  const std::shared_ptr<const FeatureMap> map_;  // before the members that reference it
+  LandmarkExtractor extractor_;                  // lines (the camera path is done here, see above)
+  LandmarkWeighting weighting_;
+  MainDirectionEstimator main_direction_;
+  std::unique_ptr<VerticalEdgeDetector> edge_detector_;
+
+  cv::Mat frame_;
+  double frame_stamp_ = 0.0;
+  bool has_frame_ = false;
+  bool frame_has_odom_ = false;
+  Pose2 frame_odom_;
+  bool frame_edges_done_ = false;  // edges_ hold the current frame's bearings
+  std::vector<VerticalEdgeBearing> frame_edges_;
+
+  // The scan observe() last ran on.
+  const LaserScan* observed_scan_ = nullptr;
+  double observed_stamp_ = 0.0;
+  bool observed_ = false;
+  LandmarkObservation observation_;
+  LandmarkUpdateStats stats_;
+  std::vector<double> log_likelihood_;  // per particle, grown once
+};
+
+}  // namespace tag_amcl
