@@ -386,6 +386,16 @@ VARIANTS = [
      ["Variant: the same kidnap with the camera off from the kidnap for 35 s, so no",
       "tag is seen: the localizer must fall back to global localization."],
      [KIDNAP, {"type": "dropout", "sensor": "camera", "start": 21.0, "end": 56.0}], 60.0),
+    ("factory_kidnap_multi", factory,
+     ["Variant: four kidnaps along the path (the kidnap experiment of",
+      "tools/run_experiments.py): t = 12 s (path time 12, facing M1-M2) to M5",
+      "(path time 40, tags in view at once); t = 20 s to the way from M2 to M3",
+      "(path time 22: no tag in view until about 2 s later); t = 30 s back to P1",
+      "in front of M0 (path time 1); t = 45 s to P7 in front of M6 (path time 53)."],
+     [{"type": "kidnap", "t": 12.0, "path_time": 40.0},
+      {"type": "kidnap", "t": 20.0, "path_time": 22.0},
+      {"type": "kidnap", "t": 30.0, "path_time": 1.0},
+      {"type": "kidnap", "t": 45.0, "path_time": 53.0}], 55.0),
 ]
 ROBOT_RADIUS = 0.23  # m, Robotino's footprint
 
