@@ -65,6 +65,20 @@ foreach(main_source ${NODE_MAINS})
 endforeach()
 
 # ---------------------------------------------------------------------------
+# Measurement plugins (pluginlib, base tag_amcl::MeasurementModel): ours in
+# src/plugins (plugins.xml), the API's example in test/plugins
+# (test/plugins/example_plugins.xml), both exported in package.xml.
+file(GLOB PLUGIN_SOURCES CONFIGURE_DEPENDS src/plugins/*.cpp)
+set(PLUGIN_LIBRARIES "")
+if(PLUGIN_SOURCES)
+  add_library(tag_amcl_plugins ${PLUGIN_SOURCES})
+  target_link_libraries(tag_amcl_plugins tag_amcl_ros)
+  list(APPEND PLUGIN_LIBRARIES tag_amcl_plugins)
+endif()
+add_library(tag_amcl_example_plugin test/plugins/example_measurement_model.cpp)
+target_link_libraries(tag_amcl_example_plugin tag_amcl_ros)
+
+# ---------------------------------------------------------------------------
 # Benchmarks (programs, not tests).
 # Every benchmarks/<name>_bench.cpp is one program linked to the core.
 file(GLOB BENCHMARK_SOURCES CONFIGURE_DEPENDS benchmarks/*_bench.cpp)
@@ -74,7 +88,7 @@ foreach(bench_source ${BENCHMARK_SOURCES})
   target_link_libraries(${bench_name} tag_amcl_core)
 endforeach()
 
-install(TARGETS tag_amcl_core tag_amcl_ros ${PROGRAMS}
+install(TARGETS tag_amcl_core tag_amcl_ros ${PLUGIN_LIBRARIES} ${PROGRAMS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -45,5 +45,7 @@
 
   <export>
     <rviz plugin="${prefix}/rviz_plugins.xml"/>
+    <tag_amcl plugin="${prefix}/plugins.xml"/>
+    <tag_amcl plugin="${prefix}/test/plugins/example_plugins.xml"/>
   </export>
 </package>

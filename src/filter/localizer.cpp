@@ -206,6 +206,22 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
     update = std::hypot(dx, dy) > params_.update_min_d || std::fabs(da) > params_.update_min_a ||
              force_update_;
     if (update) filter_.applyMotion(*motion_model_, odom_at_last_update_, odom_pose);
+    if (update && !reweighters_.empty()) {
+      const ReweightContext context = reweightContext(odom_pose, scan);
+      for (const auto& r : reweighters_) {
+        HeadingHint hint;
+        if (!r->headingHint(context, filter_.particles(), &hint) || !std::isfinite(hint.yaw) ||
+            !(hint.sigma >= 0.0)) {
+          continue;
+        }
+        ParticleSet& set = filter_.mutableParticles();
+        for (size_t i = 0; i < set.size(); ++i) {
+          set.yaw()[i] = NormalizeAngle(hint.yaw + rng_.gaussian(hint.sigma));
+        }
+        result.heading_hint_applied = true;
+        break;  // one heading: the first reweighter that offers it
+      }
+    }
   }
   force_update_ = false;
   if (!update) return result;
@@ -218,6 +234,12 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   // A scan without usable beams still carries the motion; it just cannot
   // reweigh (the shell warns).
   const bool weighed = filter_.applyMeasurement(sensor_model_.get(), beams_);
+  if (!reweighters_.empty()) {
+    const ReweightContext context = reweightContext(odom_pose, scan);
+    for (const auto& r : reweighters_) {
+      if (r->reweight(context, &filter_.mutableParticles())) ++result.reweighted;
+    }
+  }
   // The estimate comes from the weighted posterior, before resampling: the
   // resampled set describes the same belief with added sampling noise (amcl
   // takes its estimate after resampling).
@@ -230,6 +252,16 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   if (!result.fell_back_to_global) updateState();
   if (weighed) monitorKidnap(scan.stamp, &result);
   return result;
+}
+
+ReweightContext Localizer::reweightContext(const Pose2& odom_pose, const LaserScan& scan) const {
+  ReweightContext context;
+  context.stamp = scan.stamp;
+  context.scan = &scan;
+  context.odom_pose = odom_pose;
+  context.has_estimate = has_estimate_;
+  context.estimate = has_estimate_ ? poseAt(odom_pose) : Pose2();
+  return context;
 }
 
 double Localizer::scanFit() const {

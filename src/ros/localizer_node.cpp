@@ -38,11 +38,6 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   std::vector<std::string> errors;
   params_ = LoadLocalizerNodeParams(&reader, &errors);
   if (!errors.empty()) throw std::runtime_error("invalid parameters: " + JoinErrors(errors));
-  for (const std::string& key : reader.unusedKeys()) {
-    const bool accepted = std::any_of(std::begin(kAcceptedAmclKeys), std::end(kAcceptedAmclKeys),
-                                      [&key](const char* k) { return key == k; });
-    if (!accepted) ROS_WARN("tag_amcl: parameter ~%s is not a tag_amcl parameter (ignored)", key.c_str());
-  }
   params_.global_frame_id = StripSlash(params_.global_frame_id);
   params_.odom_frame_id = StripSlash(params_.odom_frame_id);
   params_.base_frame_id = StripSlash(params_.base_frame_id);
@@ -52,6 +47,35 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
              "deviations); prefer '%s-corrected'",
              ToString(params_.localizer.motion.type).c_str(),
              ToString(params_.localizer.motion.type).c_str());
+  }
+
+  plugin_specs_ = ReadMeasurementPluginList(private_nh_, &errors);
+  if (!errors.empty()) throw std::runtime_error("invalid parameters: " + JoinErrors(errors));
+  // Unknown keys (typos) are named; the plugin list and each plugin's own
+  // namespace ~<name>/... belong to the plugins.
+  for (const std::string& key : reader.unusedKeys()) {
+    const bool accepted = std::any_of(std::begin(kAcceptedAmclKeys), std::end(kAcceptedAmclKeys),
+                                      [&key](const char* k) { return key == k; });
+    const bool plugins = key == kMeasurementPluginsKey ||
+                         std::any_of(plugin_specs_.begin(), plugin_specs_.end(), [&key](const MeasurementPluginSpec& p) {
+                           return key == p.name || key.rfind(p.name + "/", 0) == 0;
+                         });
+    if (!accepted && !plugins) ROS_WARN("tag_amcl: parameter ~%s is not a tag_amcl parameter (ignored)", key.c_str());
+  }
+  if (!plugin_specs_.empty()) {
+    plugin_loader_ = std::make_unique<pluginlib::ClassLoader<MeasurementModel>>(
+        "tag_amcl", "tag_amcl::MeasurementModel");
+    for (const MeasurementPluginSpec& spec : plugin_specs_) {
+      if (!plugin_loader_->isClassAvailable(spec.type)) {
+        std::string declared;
+        for (const std::string& c : plugin_loader_->getDeclaredClasses()) {
+          declared += (declared.empty() ? "" : ", ") + c;
+        }
+        throw std::runtime_error("measurement_plugins: '" + spec.name + "' has type '" + spec.type +
+                                 "', which no package exports (declared: " +
+                                 (declared.empty() ? "none" : declared) + ")");
+      }
+    }
   }
 
   tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
@@ -112,9 +136,27 @@ void LocalizerNode::installMap(std::shared_ptr<const OccupancyMap> map) {
     ROS_WARN("tag_amcl: the map has no free cell: global localization and recovery are disabled");
   }
   localizer_ = std::make_unique<Localizer>(params_.localizer, map);
+  loadMeasurementPlugins(map);
   map_received_ = true;
   laser_mounts_.clear();
   applyStartupPose();
+}
+
+void LocalizerNode::loadMeasurementPlugins(const std::shared_ptr<const OccupancyMap>& map) {
+  for (const MeasurementPluginSpec& spec : plugin_specs_) {
+    boost::shared_ptr<MeasurementModel> plugin;
+    try {
+      plugin = plugin_loader_->createInstance(spec.type);
+      plugin->initialize(spec.name, nh_, ros::NodeHandle(private_nh_, spec.name), map);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("measurement plugin '" + spec.name + "' (" + spec.type + "): " + e.what());
+    }
+    // The localizer holds std::shared_ptr; the boost pointer keeps the
+    // plugin (and its library) alive as long as it does.
+    localizer_->addReweighter(
+        std::shared_ptr<MeasurementModel>(plugin.get(), [plugin](MeasurementModel*) mutable { plugin.reset(); }));
+    ROS_INFO("tag_amcl: measurement plugin '%s' (%s) loaded", spec.name.c_str(), spec.type.c_str());
+  }
 }
 
 void LocalizerNode::applyStartupPose() {
@@ -150,7 +192,11 @@ void LocalizerNode::mapReceived(const nav_msgs::OccupancyGridConstPtr& msg) {
   }
   ROS_INFO("tag_amcl: received a %ux%u map at %.3f m/cell", msg->info.width, msg->info.height,
            msg->info.resolution);
-  installMap(std::make_shared<OccupancyMap>(FromOccupancyGrid(*msg)));
+  try {
+    installMap(std::make_shared<OccupancyMap>(FromOccupancyGrid(*msg)));
+  } catch (const std::exception& e) {
+    ROS_ERROR("tag_amcl: %s", e.what());
+  }
 }
 
 bool LocalizerNode::laserMount(const std::string& laser_frame, const ros::Time& stamp,

@@ -21,6 +21,7 @@
 #include "tag_amcl/filter/localization_state.h"
 #include "tag_amcl/filter/motion_model.h"
 #include "tag_amcl/filter/particle_filter.h"
+#include "tag_amcl/filter/particle_reweighter.h"
 #include "tag_amcl/filter/sensor_model.h"
 #include "tag_amcl/filter/tag_seed.h"
 #include "tag_amcl/map/likelihood_field.h"
@@ -56,6 +57,8 @@ struct ScanUpdate {
   double scan_fit = 0.0;        // fraction of the scored beams that fit the map at the estimate
   bool kidnap_declared = false;     // the state became KIDNAPPED on this scan
   bool fell_back_to_global = false; // KIDNAPPED too long without a tag seed: global localization
+  int reweighted = 0;               // reweighters that added evidence on this update
+  bool heading_hint_applied = false;
 };
 
 class Localizer {
@@ -86,6 +89,13 @@ class Localizer {
   bool hasPendingSeed() const { return has_pending_seed_; }
   // The next seed replaces the particle set whatever the state.
   void requestReseed() { reseed_requested_ = true; }
+  // More evidence at every filter update (measurement plugins), in the order
+  // added; the localizer shares ownership.
+  void addReweighter(std::shared_ptr<ParticleReweighter> reweighter) {
+    reweighters_.push_back(std::move(reweighter));
+  }
+  size_t reweighterCount() const { return reweighters_.size(); }
+
   // Seeds in a row that disagreed with the estimate (0 after a consistent one
   // or a re-seed): the kidnap monitor's evidence.
   int inconsistentSeedsInRow() const { return inconsistent_seeds_in_row_; }
@@ -123,6 +133,7 @@ class Localizer {
   SeedOutcome applySeed(const TagSeed& seed, const Pose2& odom_pose, double stamp,
                         ScanUpdate* result);
   double scanFit() const;
+  ReweightContext reweightContext(const Pose2& odom_pose, const LaserScan& scan) const;
   void monitorKidnap(double stamp, ScanUpdate* result);
   void reweightBySeed(const Pose2& seed, const Eigen::Matrix3d& covariance);
 
@@ -152,6 +163,7 @@ class Localizer {
   bool reseed_requested_ = false;
   int inconsistent_seeds_in_row_ = 0;
 
+  std::vector<std::shared_ptr<ParticleReweighter>> reweighters_;
   KidnapMonitor kidnap_monitor_;
   double kidnapped_since_ = 0.0;  // scan stamp at which KIDNAPPED was declared
   std::string transition_reason_;

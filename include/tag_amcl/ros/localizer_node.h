@@ -4,6 +4,7 @@
 // status and diagnostics out. All localization happens in tag_amcl::Localizer.
 
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <pluginlib/class_loader.hpp>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -20,6 +21,8 @@
 
 #include "tag_amcl/filter/localizer.h"
 #include "tag_amcl/ros/localizer_node_params.h"
+#include "tag_amcl/ros/measurement_model.h"
+#include "tag_amcl/ros/measurement_plugin_list.h"
 #include "tag_amcl/ros/scan_queue.h"
 
 namespace tag_amcl {
@@ -32,6 +35,7 @@ class LocalizerNode {
 
  private:
   void installMap(std::shared_ptr<const OccupancyMap> map);
+  void loadMeasurementPlugins(const std::shared_ptr<const OccupancyMap>& map);
   void mapReceived(const nav_msgs::OccupancyGridConstPtr& msg);
   void scanReceived(const sensor_msgs::LaserScanConstPtr& msg);
   void processPendingScans();
@@ -60,6 +64,9 @@ class LocalizerNode {
   ros::NodeHandle nh_, private_nh_;
   LocalizerNodeParams params_;
   std::unique_ptr<Localizer> localizer_;
+  std::vector<MeasurementPluginSpec> plugin_specs_;
+  // Declared before anything holding plugin instances, destroyed after them.
+  std::unique_ptr<pluginlib::ClassLoader<MeasurementModel>> plugin_loader_;
 
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
