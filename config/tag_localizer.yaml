@@ -6,9 +6,12 @@ base_frame_id: base_link
 image_transport: raw       # raw | compressed (<image>/compressed)
 tf_timeout: 0.2            # s to wait for the camera mount at the image stamp
 
-# libapriltag detector (its own names and meanings).
-quad_decimate: 2.0
-quad_sigma: 0.0
+# libapriltag detector (its own names and meanings). 1.5 / 0.8 instead of
+# libapriltag's 2 / 0: measured on noisy C920 frames (docs/tags.md): the blur
+# keeps the quad search from segmenting sensor noise (5 ms instead of 26 ms
+# per 1280x720 frame) and 1.5 keeps far oblique tags.
+quad_decimate: 1.5
+quad_sigma: 0.8
 nthreads: 2
 refine_edges: true
 decode_sharpening: 0.25

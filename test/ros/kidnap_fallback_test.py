@@ -18,7 +18,7 @@ import rospy
 import rostest
 from tag_amcl.msg import LocalizationStatus
 
-from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, play_bag,
+from rostest_support import (SCENARIO_START_TIME, SIM_BAG_TOPICS, RosoutLog, TopicLog, play_bag,
                              subscriber_count, wait_until, write_sim_bag)
 
 KIDNAP_TIME = SCENARIO_START_TIME + 21.0
@@ -40,7 +40,9 @@ class KidnapFallbackTest(unittest.TestCase):
         if not wait_until(lambda: subscriber_count("/camera/image_raw") >= 1 and
                           subscriber_count("/tag_seed") >= 1, 30.0):
             raise RuntimeError("the nodes did not subscribe")
-        play_bag(cls.bag, rate=2.0, timeout=240)
+        # Nothing here listens to the ground truth: play_bag waits for a subscriber on every topic it plays.
+        play_bag(cls.bag, rate=2.0, timeout=240,
+                 topics=[t for t in SIM_BAG_TOPICS if t != "/ground_truth"])
         end = SCENARIO_START_TIME + BAG_SECONDS - 1.0
         wait_until(lambda: cls.status.last() is not None and
                    cls.status.last().header.stamp.to_sec() >= end, 10.0)

@@ -522,8 +522,10 @@ class NodeProcess:
         self.stderr_path = os.path.join(self.log_dir, name + ".stderr")
         self._stdout = open(self.stdout_path, "w")
         self._stderr = open(self.stderr_path, "w")
+        # Line-buffered stdout, so a test can wait for an INFO line in the file.
+        env = dict(os.environ, ROSCONSOLE_STDOUT_LINE_BUFFERED="1")
         self.process = subprocess.Popen(command, stdout=self._stdout, stderr=self._stderr,
-                                        stdin=subprocess.DEVNULL)
+                                        stdin=subprocess.DEVNULL, env=env)
         self.pid = self.process.pid
 
     def alive(self):
@@ -599,9 +601,20 @@ def subscriber_count(topic, caller="/rostest_support"):
     return 0
 
 
-def play_bag(path, rate=1.0, timeout=600):
-    """rosbag play --clock of the whole bag; raises on failure."""
-    play = subprocess.run(["rosbag", "play", "--clock", "-q", "-r", str(rate), path],
+# What the localizers and the tests listen to in a simulated bag (its /odom
+# has no subscriber in these tests and is left out).
+SIM_BAG_TOPICS = ("/scan", "/tf", "/tf_static", "/camera/image_raw", "/camera/camera_info",
+                  "/ground_truth")
+
+
+def play_bag(path, rate=1.0, timeout=600, topics=SIM_BAG_TOPICS):
+    """rosbag play --clock of `topics` of the bag; raises on failure.
+
+    --wait-for-subscribers holds each topic until something subscribes to it,
+    so its first messages are not published before the subscribers have
+    connected (on a loaded machine that takes longer than rosbag's 0.2 s)."""
+    play = subprocess.run(["rosbag", "play", "--clock", "-q", "--wait-for-subscribers", "-r", str(rate),
+                           path, "--topics"] + list(topics),
                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=timeout)
     if play.returncode != 0:
         raise RuntimeError("rosbag play failed: " + play.stderr.decode())

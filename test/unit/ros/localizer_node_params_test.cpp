@@ -2,6 +2,8 @@
 // including every shipped parameter file.
 #include "tag_amcl/ros/localizer_node_params.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tag_amcl/ros/tag_localizer_node_params.h"
 #include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
@@ -151,28 +154,69 @@ TEST_F(LocalizerNodeParamsTest, TyposShowUpAsUnusedKeys) {
 
 // --- Shipped parameter files -------------------------------------------------
 
-std::vector<std::string> ShippedConfigs() {
-  std::vector<std::string> files;
+// Every config/*.yaml is one node's parameter file; new files must be
+// classified here, so none goes untested.
+enum class ConfigKind { kLocalizer, kTagLocalizer, kSensorMounts };
+
+std::vector<std::pair<std::string, ConfigKind>> ShippedConfigs(std::vector<std::string>* unclassified) {
+  static const std::vector<std::pair<std::string, ConfigKind>> kKinds = {
+      {"robotino.yaml", ConfigKind::kLocalizer},
+      {"landmarks.yaml", ConfigKind::kLocalizer},  // loaded after robotino.yaml: plugins only
+      {"tag_localizer.yaml", ConfigKind::kTagLocalizer},
+      {"robotino_mounts.yaml", ConfigKind::kSensorMounts},  // tag_amcl_sensor_mounts checks it
+  };
+  std::vector<std::pair<std::string, ConfigKind>> files;
   const std::filesystem::path dir = std::filesystem::path(TAG_AMCL_SOURCE_DIR) / "config";
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) return files;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const std::string ext = entry.path().extension().string();
-    if (entry.is_regular_file() && (ext == ".yaml" || ext == ".yml")) files.push_back(entry.path().string());
+    if (!entry.is_regular_file() || (ext != ".yaml" && ext != ".yml")) continue;
+    const std::string name = entry.path().filename().string();
+    const auto kind = std::find_if(kKinds.begin(), kKinds.end(), [&](const auto& k) { return k.first == name; });
+    if (kind == kKinds.end()) unclassified->push_back(name);
+    else files.emplace_back(entry.path().string(), kind->second);
   }
   std::sort(files.begin(), files.end());
   return files;
 }
 
+// The node's measurement plugins read ~measurement_plugins and their own
+// ~<name>/... (ros/measurement_plugin_list.h), not the parameter loader.
+std::vector<std::string> WithoutPluginKeys(const std::string& path, std::vector<std::string> unused) {
+  const YAML::Node root = YAML::LoadFile(path);
+  std::vector<std::string> owned = {"measurement_plugins"};
+  for (const auto& plugin : root["measurement_plugins"]) owned.push_back(plugin["name"].as<std::string>());
+  unused.erase(std::remove_if(unused.begin(), unused.end(),
+                              [&](const std::string& k) {
+                                return std::find(owned.begin(), owned.end(), k) != owned.end();
+                              }),
+               unused.end());
+  return unused;
+}
+
 TEST(ShippedParameterFiles, EveryConfigYamlLoadsWithoutErrors) {
-  const auto files = ShippedConfigs();
+  std::vector<std::string> unclassified;
+  const auto files = ShippedConfigs(&unclassified);
+  EXPECT_TRUE(unclassified.empty()) << "config files of no known node (classify them in ShippedConfigs): "
+                                    << Join(unclassified);
   if (files.empty()) GTEST_SKIP() << "no config/*.yaml in " << TAG_AMCL_SOURCE_DIR << " yet";
-  for (const auto& file : files) {
+  for (const auto& [file, kind] : files) {
     SCOPED_TRACE(file);
-    Loaded l;
-    ASSERT_NO_THROW(l = Load(file));
-    EXPECT_TRUE(l.errors.empty()) << Join(l.errors);
-    EXPECT_TRUE(l.unused.empty()) << "keys nothing reads (typos?): " << Join(l.unused);
+    if (kind == ConfigKind::kLocalizer) {
+      Loaded l;
+      ASSERT_NO_THROW(l = Load(file));
+      EXPECT_TRUE(l.errors.empty()) << Join(l.errors);
+      const std::vector<std::string> unused = WithoutPluginKeys(file, l.unused);
+      EXPECT_TRUE(unused.empty()) << "keys nothing reads (typos?): " << Join(unused);
+    } else if (kind == ConfigKind::kTagLocalizer) {
+      YamlParamReader reader(file);
+      reader.set("tag_map", std::string(TAG_AMCL_SOURCE_DIR) + "/config/tags/factory.yaml");
+      std::vector<std::string> errors;
+      LoadTagLocalizerNodeParams(&reader, &errors);
+      EXPECT_TRUE(errors.empty()) << Join(errors);
+      EXPECT_TRUE(reader.unusedKeys().empty()) << "keys nothing reads (typos?): " << Join(reader.unusedKeys());
+    }
   }
 }
 
