@@ -6,13 +6,14 @@
      the first frame that shows two known tags. -->
 <launch>
   <arg name="scenario" default="factory" doc="a scenario name: scenarios/NAME.yaml"/>
+  <arg name="world" default="$(arg scenario)" doc="its world (maps/WORLD.yaml, config/tags/WORLD.yaml): factory for factory_kidnap"/>
   <arg name="rate" default="1.0" doc="simulated seconds per wall second"/>
   <arg name="rviz" default="false"/>
   <arg name="omnicam" default="false" doc="render the omnicamera too (CPU)"/>
   <arg name="localizer_params" default="$(find tag_amcl)/config/robotino.yaml"/>
   <arg name="tag_params" default="$(find tag_amcl)/config/tag_localizer.yaml"/>
-  <arg name="tag_map" default="$(find tag_amcl)/config/tags/$(arg scenario).yaml"/>
-  <arg name="map_file" default="$(find tag_amcl)/maps/$(arg scenario).yaml"/>
+  <arg name="tag_map" default="$(find tag_amcl)/config/tags/$(arg world).yaml"/>
+  <arg name="map_file" default="$(find tag_amcl)/maps/$(arg world).yaml"/>
 
   <param name="use_sim_time" value="true"/>
   <node pkg="tag_amcl" type="tag_amcl_sim_node" name="tag_amcl_sim" output="screen" required="true">
