@@ -13,18 +13,21 @@ struct TagSolverParams {
   //   sigma = (position_sigma_base + position_sigma_per_m r + position_sigma_per_m2 r^2)
   //           * (1 + position_sigma_incidence_gain (1 - cos theta)).
   // Fitted (docs/tags.md, "Noise model") to the error along the line of
-  // sight of 2510 tag views on rendered C920 frames (0.16 m tags, 1-5 m,
-  // 0-60 deg, quad_decimate 2): 0.010 mm + 0 r + 0.680 mm r^2, gain -0.145;
-  // the rendered error is 3.3x below the real rotation series' (same apparent
-  // tag size), so the r^2 term here is the rendered one times 3.3
+  // sight of 1257 tag views on rendered C920 frames (0.16 m tags, 1-5 m,
+  // 0-60 deg, the shipped detector settings quad_decimate 1.5, quad_sigma
+  // 0.8): 0.010 mm + 0 r + 0.725 mm r^2, gain -0.95; the rendered error is
+  // 3.8x below the real rotation series' (same apparent tag size), so the
+  // constants here are the rendered ones times 3.8
   // (tools/fit_tag_noise.py samples.csv --rotation-series rotation.csv):
-  // 2.4 mm at 1 m, 21 mm at 3 m, 58 mm at 5 m head-on. Depth error of
-  // a 4-corner pose grows as r^2 (apparent size ~ 1/r, depth ~ r); an oblique
-  // tag is slightly better placed (perspective of its near and far edges).
+  // 2.9 mm at 1 m, 25 mm at 3 m, 70 mm at 5 m head-on, about half that at
+  // 60 deg. Depth error of a 4-corner pose grows as r^2 (apparent size ~
+  // 1/r, depth ~ r); an oblique tag is better placed (the perspective of
+  // its near and far edges fixes its depth). The error across the line of
+  // sight is 50x smaller: isotropic is conservative there.
   double position_sigma_base = 0.0001;       // m (fit at its 0.01 mm bound; > 0 keeps weights finite)
   double position_sigma_per_m = 0.0;         // m per m of range (fit: 0)
-  double position_sigma_per_m2 = 0.0023;     // m per m^2 of range
-  double position_sigma_incidence_gain = -0.15;  // > -1 (sigma stays positive at 90 deg)
+  double position_sigma_per_m2 = 0.0028;     // m per m^2 of range
+  double position_sigma_incidence_gain = -0.95;  // > -1 (sigma stays positive at 90 deg)
   // Noise of the measured normal yaw of one tag (single-tag solver only), rad.
   double normal_yaw_sigma = 0.035;       // ~2 deg
   // Tags farther than this from base_link are not used, m.

@@ -25,13 +25,14 @@ TEST(TagSolverParamsTest, NoiseModelQuadraticInRangeWithIncidenceFactor) {
   EXPECT_DOUBLE_EQ(p.positionSigma(2.0, 0.0), p.positionSigma(2.0));
 }
 
-// The fitted defaults (docs/tags.md): 2.4 mm at 1 m, 21 mm at 3 m, 58 mm at
-// 5 m head-on, a little less seen obliquely, positive at grazing incidence.
+// The fitted defaults (docs/tags.md): 2.9 mm at 1 m, 25 mm at 3 m, 70 mm at
+// 5 m head-on, about half at 60 deg, positive at grazing incidence.
 TEST(TagSolverParamsTest, FittedDefaults) {
   const TagSolverParams p;
-  EXPECT_NEAR(p.positionSigma(1.0), 0.0024, 0.0001);
-  EXPECT_NEAR(p.positionSigma(3.0), 0.0208, 0.0002);
-  EXPECT_NEAR(p.positionSigma(5.0), 0.0576, 0.0005);
+  EXPECT_NEAR(p.positionSigma(1.0), 0.0029, 0.0001);
+  EXPECT_NEAR(p.positionSigma(3.0), 0.0253, 0.0002);
+  EXPECT_NEAR(p.positionSigma(5.0), 0.0701, 0.0005);
+  EXPECT_NEAR(p.positionSigma(5.0, M_PI / 3), 0.0701 * 0.525, 0.0005);
   EXPECT_LT(p.positionSigma(3.0, 1.0), p.positionSigma(3.0));
   EXPECT_GT(p.positionSigma(3.0, M_PI / 2), 0.0);
 }
