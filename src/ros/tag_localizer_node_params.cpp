@@ -27,6 +27,10 @@ TagLocalizerNodeParams LoadTagLocalizerNodeParams(ParamReader* r, std::vector<st
   r->get("inlier_distance", &s.inlier_distance);
   r->get("ransac_max_iterations", &s.ransac_max_iterations);
   r->get("normal_yaw_sigma", &s.normal_yaw_sigma);
+  r->get("position_sigma_base", &s.position_sigma_base);
+  r->get("position_sigma_per_m", &s.position_sigma_per_m);
+  r->get("position_sigma_per_m2", &s.position_sigma_per_m2);
+  r->get("position_sigma_incidence_gain", &s.position_sigma_incidence_gain);
   r->get("max_reprojection_error", &p.localizer.max_reprojection_error);
 
   for (const auto& e : r->errors()) errors->push_back(e);
