@@ -4,6 +4,7 @@
 #include <deque>
 #include <stdexcept>
 
+#include "tag_amcl/features/feature_map_io.h"
 #include "tag_amcl/sim/simulator.h"
 #include "tag_amcl/sim/simulator_sink.h"
 
@@ -31,6 +32,9 @@ struct SimulatedRun::Impl : public SimulatorSink {
   std::shared_ptr<const OccupancyMap> map;
   Localizer localizer;
   std::unique_ptr<TagFrameLocalizer> tags;
+  std::shared_ptr<LandmarkReweighter> landmarks;
+  cv::Mat pending_omni;
+  double pending_omni_t = 0.0;
   Eigen::Isometry3d camera_optical_in_base = Eigen::Isometry3d::Identity();
   std::deque<std::pair<double, Pose2>> odometry;  // (t, odom pose), the last second
   bool started = false;
@@ -50,6 +54,27 @@ struct SimulatedRun::Impl : public SimulatorSink {
                                                  *simulator.cameraCalibration());
       camera_optical_in_base = CameraOpticalInBase();
     }
+    if (options.use_landmarks) addLandmarks();
+  }
+
+  void addLandmarks() {
+    std::shared_ptr<FeatureMap> features;
+    if (!options.feature_map_file.empty()) {
+      features = std::make_shared<FeatureMap>(LoadFeatureMap(options.feature_map_file));
+    } else {
+      std::vector<Eigen::Vector2d> edges;
+      for (const VerticalEdge& e : simulator.world().verticalEdges()) edges.emplace_back(e.x, e.y);
+      features = std::make_shared<FeatureMap>(BuildFeatureMap(*map, options.feature_map, edges));
+    }
+    if (!options.save_feature_map.empty()) SaveFeatureMap(*features, options.save_feature_map);
+    counts.feature_map_lines = features->lines().size();
+    counts.feature_map_points = features->points().size();
+    landmarks = std::make_shared<LandmarkReweighter>(options.landmarks, features, "landmarks");
+    if (options.landmarks.use_omnicam && scenario.omnicam.enabled && simulator.omniCalibration()) {
+      const Pose3& m = scenario.omnicam.omnicam_in_base;
+      landmarks->setOmniCamera(*simulator.omniCalibration(), Pose2(m.x, m.y, m.yaw));
+    }
+    localizer.addReweighter(landmarks);
   }
 
   // base_link -> camera_link -> optical frame from the simulator's mounts.
@@ -95,7 +120,7 @@ struct SimulatedRun::Impl : public SimulatorSink {
   }
 
   bool wantsCameraPixels() const override { return tags != nullptr; }
-  bool wantsOmniPixels() const override { return false; }
+  bool wantsOmniPixels() const override { return landmarks && landmarks->hasOmniCamera(); }
 
   // A frame waits for the odometry sample after its stamp (tf would too).
   void onCameraImage(const SimImage& image) override {
@@ -106,7 +131,23 @@ struct SimulatedRun::Impl : public SimulatorSink {
     processPendingFrame();
   }
 
+  // An omnicamera frame waits for the odometry after its stamp too.
+  void onOmniImage(const SimImage& image) override {
+    if (!landmarks || !landmarks->hasOmniCamera() || image.image.empty()) return;
+    image.image.copyTo(pending_omni);
+    pending_omni_t = simulator.timeOf(image.stamp);
+    processPendingFrame();
+  }
+
   void processPendingFrame() {
+    if (!pending_omni.empty()) {
+      Pose2 odom;
+      if (odometryAt(pending_omni_t, &odom)) {
+        landmarks->setOmniFrame(pending_omni, pending_omni_t, &odom);
+        ++counts.omni_frames;
+        pending_omni.release();
+      }
+    }
     if (pending_frame.empty()) return;
     TagSeed seed;
     if (!odometryAt(pending_frame_t, &seed.odom_at_stamp)) return;
@@ -145,7 +186,12 @@ struct SimulatedRun::Impl : public SimulatorSink {
     ++counts.scans;
     const Clock::time_point start = Clock::now();
     const ScanUpdate update = localizer.processScan(odom, scan);
-    counts.filter_seconds += SecondsSince(start);
+    const double seconds = SecondsSince(start);
+    counts.filter_seconds += seconds;
+    if (update.filter_updated) {
+      ++counts.filter_updates;
+      counts.filter_update_seconds += seconds;
+    }
 
     RunRow row;
     row.t = t;
@@ -162,6 +208,19 @@ struct SimulatedRun::Impl : public SimulatorSink {
     row.kidnap_declared = update.kidnap_declared;
     row.fell_back_to_global = update.fell_back_to_global;
     row.reason = localizer.transitionReason();
+    if (landmarks && update.filter_updated) {
+      const LandmarkUpdateStats& l = landmarks->lastUpdate();
+      if (l.stamp == t) {
+        row.landmark_lines = l.lines;
+        row.landmark_points = l.points;
+        row.landmark_reweighted = l.reweighted;
+        row.heading_offset = l.heading_valid ? l.heading_offset : 0.0;
+        counts.landmark_seconds += 1e-3 * (l.extract_ms + l.weight_ms + l.heading_ms);
+      }
+      row.heading_hint = update.heading_hint_applied;
+      if (update.reweighted > 0) ++counts.landmark_reweighted;
+      if (update.heading_hint_applied) ++counts.heading_hints;
+    }
     if (on_row && *on_row) (*on_row)(row);
   }
 };

@@ -2,16 +2,24 @@
 // one process (no ROS master), faster than real time, one CSV row per scan:
 //   t,truth_x,truth_y,truth_yaw,has_estimate,x,y,yaw,state,particles,
 //   sigma_x,sigma_y,sigma_yaw,updated,seed,scan_fit,kidnap_declared,fell_back,reason
-// The experiments (tools/run_experiments.py) and `make demo` read it.
+// and with --landmarks (the landmark plugin's core added to the localizer,
+// fed the omnicamera frames) four more columns:
+//   lines,points,heading_hint,heading_offset
+// The experiments (tools/run_experiments.py, tools/corridor_experiment.py)
+// and `make demo` read it.
+#include <yaml-cpp/yaml.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "tag_amcl/experiments/simulated_run.h"
+#include "tag_amcl/ros/landmark_plugin_params.h"
 #include "tag_amcl/ros/localizer_node_params.h"
 #include "tag_amcl/ros/param_reader.h"
 #include "tag_amcl/ros/tag_localizer_node_params.h"
@@ -24,10 +32,53 @@ void Usage() {
       << "usage: tag_amcl_sim_run --scenario SCENARIO.yaml --params NODE.yaml [--output RUN.csv]\n"
          "         [--method proposed|classic|tracking] [--tag-params TAG.yaml] [--tag-map TAGS.yaml]\n"
          "         [--seed N] [--filter-seed N] [--duration S] [--camera-rate HZ] [--set key=value]...\n"
+         "         [--landmarks PLUGIN.yaml|default] [--save-feature-map FEATURES.yaml]\n"
          "proposed: starts UNINITIALIZED and is seeded by dual tags; classic: uniform global\n"
          "localization at the first scan, LiDAR only; tracking: starts at the true pose.\n"
          "NODE.yaml holds tag_amcl_node parameters, TAG.yaml tag_localizer_node parameters\n"
-         "(its tag_map, or --tag-map, is required for proposed).\n";
+         "(its tag_map, or --tag-map, is required for proposed).\n"
+         "--landmarks adds the landmark plugin (tag_amcl/LandmarkMeasurementModel's core) with\n"
+         "the keys of its ~<name>/ parameters: a flat YAML of them, a tag_amcl_node file with\n"
+         "measurement_plugins (config/landmarks.yaml), or 'default'; --set landmarks.KEY=VALUE\n"
+         "overrides one (e.g. landmarks.heading_correction=false). The feature map is built from\n"
+         "the world (with its vertical edges) unless landmarks.feature_map_file is set; the\n"
+         "omnicamera comes from the scenario.\n";
+}
+
+// The landmark plugin's keys from --landmarks: a flat mapping of them, or a
+// tag_amcl_node parameter file whose measurement_plugins names a
+// tag_amcl/LandmarkMeasurementModel (its mapping under that name), or
+// "default" (none). Returned as a flat YAML file for YamlParamReader.
+std::string LandmarkParamFile(const std::string& source, const std::string& scratch_dir) {
+  YAML::Node keys(YAML::NodeType::Map);
+  if (source != "default") {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(source);
+    } catch (const YAML::Exception& e) {
+      throw std::runtime_error("--landmarks " + source + ": " + e.what());
+    }
+    if (root.IsMap() && root["measurement_plugins"]) {
+      std::string name;
+      for (const YAML::Node& entry : root["measurement_plugins"]) {
+        if (entry["type"] && entry["type"].as<std::string>() == "tag_amcl/LandmarkMeasurementModel") {
+          name = entry["name"].as<std::string>();
+        }
+      }
+      if (name.empty()) throw std::runtime_error("--landmarks " + source + ": measurement_plugins has no tag_amcl/LandmarkMeasurementModel");
+      if (root[name] && !root[name].IsMap()) throw std::runtime_error("--landmarks " + source + ": '" + name + "' must be a mapping");
+      if (root[name]) keys = root[name];
+    } else if (root.IsMap()) {
+      keys = root;
+    } else if (!root.IsNull()) {
+      throw std::runtime_error("--landmarks " + source + " must be a mapping of key: value");
+    }
+  }
+  const std::string path = scratch_dir + "/landmarks.yaml";
+  std::ofstream out(path);
+  out << keys << "\n";
+  if (!out) throw std::runtime_error("cannot write " + path);
+  return path;
 }
 
 std::string Csv(const std::string& text) {
@@ -40,7 +91,8 @@ std::string Csv(const std::string& text) {
 
 int main(int argc, char** argv) {
   std::string scenario_path, params_path, tag_params_path, tag_map_path, output_path, method = "proposed";
-  std::vector<std::string> overrides;
+  std::string landmarks_source, save_feature_map;
+  std::vector<std::string> overrides, landmark_overrides;
   long long seed = -1, filter_seed = -1;
   double duration = -1.0, camera_rate = -1.0;
   for (int k = 1; k < argc; ++k) {
@@ -62,7 +114,12 @@ int main(int argc, char** argv) {
     else if (arg == "--filter-seed") filter_seed = std::atoll(next("--filter-seed").c_str());
     else if (arg == "--duration") duration = std::atof(next("--duration").c_str());
     else if (arg == "--camera-rate") camera_rate = std::atof(next("--camera-rate").c_str());
-    else if (arg == "--set") overrides.push_back(next("--set"));
+    else if (arg == "--set") {
+      const std::string kv = next("--set");
+      if (kv.rfind("landmarks.", 0) == 0) landmark_overrides.push_back(kv.substr(10));
+      else overrides.push_back(kv);
+    } else if (arg == "--landmarks") landmarks_source = next("--landmarks");
+    else if (arg == "--save-feature-map") save_feature_map = next("--save-feature-map");
     else if (arg == "-h" || arg == "--help") {
       Usage();
       return 0;
@@ -83,7 +140,7 @@ int main(int argc, char** argv) {
     if (seed >= 0) scenario.seed = static_cast<uint64_t>(seed);
     if (duration > 0.0) scenario.duration = duration;
     if (camera_rate > 0.0) scenario.camera.rate = camera_rate;
-    scenario.omnicam.enabled = false;
+    if (landmarks_source.empty()) scenario.omnicam.enabled = false;  // not needed: not rendered
 
     tag_amcl::YamlParamReader reader(params_path);
     for (const std::string& kv : overrides) {
@@ -112,6 +169,37 @@ int main(int argc, char** argv) {
       if (tag_map_path.empty()) errors.push_back("proposed needs --tag-map (or tag_map in --tag-params)");
       else tag_map = tag_amcl::LoadTagMap(tag_map_path);
     }
+    if (landmarks_source.empty() && !landmark_overrides.empty()) {
+      errors.push_back("--set landmarks." + landmark_overrides.front() + " needs --landmarks");
+    }
+    if (landmarks_source.empty() && !save_feature_map.empty()) errors.push_back("--save-feature-map needs --landmarks");
+    if (!landmarks_source.empty()) {
+      char scratch[] = "/tmp/tag_amcl_sim_run_XXXXXX";
+      if (!mkdtemp(scratch)) throw std::runtime_error("cannot create a scratch directory in /tmp");
+      const std::string file = LandmarkParamFile(landmarks_source, scratch);
+      tag_amcl::YamlParamReader landmark_reader(file);
+      std::remove(file.c_str());
+      rmdir(scratch);
+      for (const std::string& kv : landmark_overrides) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos) throw std::runtime_error("--set expects landmarks.key=value, got '" + kv + "'");
+        landmark_reader.set(kv.substr(0, eq), kv.substr(eq + 1));
+      }
+      std::vector<std::string> landmark_errors;
+      const tag_amcl::LandmarkPluginParams lp = tag_amcl::LoadLandmarkPluginParams(&landmark_reader, &landmark_errors);
+      for (const std::string& key : landmark_reader.unusedKeys()) {
+        landmark_errors.push_back("'" + key + "' is not a landmark plugin parameter");
+      }
+      // The camera comes from the scenario here: its calibration is not required.
+      for (const std::string& e : landmark_errors) {
+        if (e.rfind("omnicam_calibration is required", 0) != 0) errors.push_back("landmarks: " + e);
+      }
+      options.use_landmarks = true;
+      options.landmarks = lp.reweighter;
+      options.feature_map = lp.feature_map;
+      options.feature_map_file = lp.feature_map_file;
+      options.save_feature_map = save_feature_map.empty() ? lp.save_feature_map : save_feature_map;
+    }
     if (!errors.empty()) {
       std::string all;
       for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
@@ -123,7 +211,8 @@ int main(int argc, char** argv) {
       csv.open(output_path);
       if (!csv) throw std::runtime_error("cannot write " + output_path);
       csv << "t,truth_x,truth_y,truth_yaw,has_estimate,x,y,yaw,state,particles,sigma_x,sigma_y,"
-             "sigma_yaw,updated,seed,scan_fit,kidnap_declared,fell_back,reason\n";
+             "sigma_yaw,updated,seed,scan_fit,kidnap_declared,fell_back,reason"
+          << (options.use_landmarks ? ",lines,points,heading_hint,heading_offset" : "") << "\n";
     }
     tag_amcl::SimulatedRun run(scenario, node.localizer, tag_map, options);
     const auto start = std::chrono::steady_clock::now();
@@ -136,7 +225,13 @@ int main(int argc, char** argv) {
                     r.spread.sigma_x, r.spread.sigma_y, r.spread.sigma_yaw, r.filter_updated ? 1 : 0,
                     r.seed_applied ? tag_amcl::ToString(r.seed_outcome).c_str() : "", r.scan_fit,
                     r.kidnap_declared ? 1 : 0, r.fell_back_to_global ? 1 : 0);
-      csv << line << Csv(r.reason) << "\n";
+      csv << line << Csv(r.reason);
+      if (options.use_landmarks) {
+        std::snprintf(line, sizeof(line), ",%d,%d,%d,%.6f", r.landmark_lines, r.landmark_points, r.heading_hint ? 1 : 0,
+                      r.heading_offset);
+        csv << line;
+      }
+      csv << "\n";
     });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const tag_amcl::RunCounts& c = run.counts();
@@ -146,6 +241,13 @@ int main(int argc, char** argv) {
                 scenario.duration, wall, c.scans, c.scans ? 1e3 * c.filter_seconds / c.scans : 0.0,
                 c.camera_frames, c.camera_frames ? 1e3 * c.tag_processing_seconds / c.camera_frames : 0.0,
                 c.seeds);
+    if (options.use_landmarks) {
+      std::printf("tag_amcl_sim_run: landmarks: feature map %zu lines, %zu points; %d omnicamera frames; %d of %d "
+                  "updates reweighted, %d heading hints; %.3f ms/update in the plugin of %.3f ms/update\n",
+                  c.feature_map_lines, c.feature_map_points, c.omni_frames, c.landmark_reweighted, c.filter_updates,
+                  c.heading_hints, c.filter_updates ? 1e3 * c.landmark_seconds / c.filter_updates : 0.0,
+                  c.filter_updates ? 1e3 * c.filter_update_seconds / c.filter_updates : 0.0);
+    }
   } catch (const std::exception& e) {
     std::cerr << "tag_amcl_sim_run: " << e.what() << "\n";
     return 1;

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "tag_amcl/common/pose2.h"
+#include "tag_amcl/features/feature_map_builder.h"
+#include "tag_amcl/features/landmark_reweighter.h"
 #include "tag_amcl/filter/localizer.h"
 #include "tag_amcl/sim/scenario.h"
 #include "tag_amcl/tags/tag_frame_localizer.h"
@@ -30,6 +32,17 @@ struct SimulatedRunOptions {
   StartMode start = StartMode::kUninitialized;
   bool use_tags = true;  // run the tag localizer on the camera frames
   TagFrameLocalizerParams tags;
+  // The landmark plugin's core (features/landmark_reweighter.h) added to the
+  // localizer, fed the omnicamera frames (with the odometry at their stamps)
+  // when the scenario's omnicamera is enabled and landmarks.use_omnicam.
+  bool use_landmarks = false;
+  LandmarkReweighterParams landmarks;
+  // The feature map: loaded from feature_map_file, or built from the
+  // world's map with the world's vertical edges (door frames painted on
+  // walls, which the occupancy map cannot show); saved when save_feature_map is set.
+  FeatureMapBuildParams feature_map;
+  std::string feature_map_file;
+  std::string save_feature_map;
 };
 
 struct RunRow {
@@ -47,12 +60,24 @@ struct RunRow {
   bool kidnap_declared = false;
   bool fell_back_to_global = false;
   std::string reason;  // the localizer's transition reason
+  // With use_landmarks, of this scan's filter update (zeros without one).
+  int landmark_lines = 0, landmark_points = 0;
+  bool landmark_reweighted = false;
+  bool heading_hint = false;      // the particles' yaw was drawn around the main-direction heading
+  double heading_offset = 0.0;    // rad, measured heading - the estimate's (when valid)
 };
 
 struct RunCounts {
   int scans = 0, camera_frames = 0, frames_with_tags = 0, seeds = 0;
   double tag_processing_seconds = 0.0;  // wall time in the tag localizer
   double filter_seconds = 0.0;          // wall time in Localizer::processScan
+  int filter_updates = 0;
+  double filter_update_seconds = 0.0;   // wall time in the processScan calls that updated
+  // use_landmarks:
+  int omni_frames = 0;                  // handed to the landmark reweighter
+  int landmark_reweighted = 0, heading_hints = 0;
+  double landmark_seconds = 0.0;        // wall time in the reweighter (extraction, weighting, heading)
+  size_t feature_map_lines = 0, feature_map_points = 0;
 };
 
 class SimulatedRun {
