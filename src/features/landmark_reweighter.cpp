@@ -140,10 +140,12 @@ bool LandmarkReweighter::headingHint(const ReweightContext& context, const Parti
   bool offered = false;
   if (h.valid) {
     // The correlation was taken around one position and heading: only a
-    // concentrated set has them.
+    // concentrated set has them. And a hint only ever tightens the yaw
+    // spread: a set already narrower than heading_sigma (the laser model
+    // tracking well) keeps its own.
     const ParticleSpread spread = ComputeSpread(particles);
     if (spread.sigma_x <= params_.heading_max_sigma_xy && spread.sigma_y <= params_.heading_max_sigma_xy &&
-        spread.sigma_yaw <= params_.heading_max_sigma_yaw) {
+        spread.sigma_yaw <= params_.heading_max_sigma_yaw && spread.sigma_yaw > params_.heading_sigma) {
       hint->yaw = NormalizeAngle(context.estimate.yaw + h.offset);
       hint->sigma = params_.heading_sigma;
       offered = true;

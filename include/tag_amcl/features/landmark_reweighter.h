@@ -15,7 +15,10 @@
 //     particles"). Offered only when the estimate is confident (the set's
 //     spread below heading_max_sigma_xy / _yaw): the correlation is taken
 //     around one position and one heading, which a spread-out set does not
-//     have;
+//     have; and only when the set's yaw spread after the motion is wider
+//     than heading_sigma (a hint never widens it: while the laser model
+//     holds the yaw to a few hundredths of a degree, the main directions,
+//     good to a few tenths, would only add noise);
 //   - reweight(): eq. 3 over lines and points (LandmarkWeighting).
 //
 // Frames: a frame and a scan are not taken at the same time (the
