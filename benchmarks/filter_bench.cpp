@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/filter/kld_sampling.h"
@@ -58,12 +59,6 @@ namespace tag_amcl {
 namespace bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point t0, Clock::time_point t1) {
-  return std::chrono::duration<double, std::milli>(t1 - t0).count();
-}
-
 // Keeps the optimiser from discarding a computed value.
 template <typename T>
 void DoNotOptimize(const T& value) {
@@ -71,82 +66,7 @@ void DoNotOptimize(const T& value) {
 }
 
 // ---------------------------------------------------------------------------
-// Statistics.
-
-struct Stats {
-  double median = 0.0;  // ms
-  double p95 = 0.0;     // ms
-  double min = 0.0;     // ms
-  int reps = 0;
-};
-
-Stats Summarize(std::vector<double> samples_ms) {
-  Stats s;
-  if (samples_ms.empty()) return s;
-  std::sort(samples_ms.begin(), samples_ms.end());
-  const size_t n = samples_ms.size();
-  s.reps = static_cast<int>(n);
-  s.median = n % 2 ? samples_ms[n / 2] : 0.5 * (samples_ms[n / 2 - 1] + samples_ms[n / 2]);
-  // Nearest-rank p95.
-  const size_t rank = static_cast<size_t>(std::ceil(0.95 * static_cast<double>(n)));
-  s.p95 = samples_ms[std::min(n - 1, rank == 0 ? 0 : rank - 1)];
-  s.min = samples_ms.front();
-  return s;
-}
-
-// Median/p95 of `reps` calls of fn() after `warmup` untimed calls.
-template <typename Fn>
-Stats TimeIt(int reps, int warmup, Fn&& fn) {
-  for (int r = 0; r < warmup; ++r) fn();
-  std::vector<double> samples;
-  samples.reserve(reps);
-  for (int r = 0; r < reps; ++r) {
-    const auto t0 = Clock::now();
-    fn();
-    samples.push_back(MsSince(t0, Clock::now()));
-  }
-  return Summarize(samples);
-}
-
-// ---------------------------------------------------------------------------
-// Machine and build description.
-
-std::string Trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
-
-std::string CpuModel() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) return Trim(line.substr(colon + 1));
-    }
-  }
-  return "unknown";
-}
-
-std::string CpuMHz() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("cpu MHz", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) return Trim(line.substr(colon + 1));
-    }
-  }
-  return "?";
-}
-
-std::string LoadAverage() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
+// Machine and build description (timing and CPU: bench_support.h).
 
 std::string ExecutablePath() {
   char buf[4096];

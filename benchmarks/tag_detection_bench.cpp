@@ -32,6 +32,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "bench_support.h"
 #include "tag_amcl/camera/camera_calibration.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/map/map_loader.h"
@@ -45,49 +46,6 @@
 namespace tag_amcl {
 namespace bench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point t0, Clock::time_point t1) {
-  return std::chrono::duration<double, std::milli>(t1 - t0).count();
-}
-
-struct Stats {
-  double median = 0.0, p95 = 0.0, min = 0.0;  // ms
-};
-
-Stats Summarise(std::vector<double> ms) {
-  std::sort(ms.begin(), ms.end());
-  Stats s;
-  s.min = ms.front();
-  s.median = ms[ms.size() / 2];
-  s.p95 = ms[std::min(ms.size() - 1, static_cast<size_t>(0.95 * ms.size()))];
-  return s;
-}
-
-std::vector<double> ParseList(const std::string& text) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(std::atof(item.c_str()));
-  return out;
-}
-
-std::string CpuModel() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  }
-  return "unknown";
-}
-
-std::string LoadAverage() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
 
 struct Frame {
   std::string name;
@@ -143,9 +101,9 @@ Timing Run(const Frame& frame, const Eigen::Isometry3d& optical_in_base, double 
     detect.push_back(MsSince(t0, t1));
     estimate.push_back(MsSince(t1, t2));
   }
-  t.total = Summarise(total);
-  t.detect = Summarise(detect);
-  t.estimate = Summarise(estimate);
+  t.total = Summarize(total);
+  t.detect = Summarize(detect);
+  t.estimate = Summarize(estimate);
   return t;
 }
 
