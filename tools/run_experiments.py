@@ -254,10 +254,10 @@ def experiment_kidnap(ctx):
                ["kidnap → KIDNAPPED, median / max (s)",
                 "%s / %s" % (report.fmt(median([e["detect_delay"] for e in detected]), 2),
                              report.fmt(maximum([e["detect_delay"] for e in detected]), 2))],
-               ["KIDNAPPED → first tag seed, median / max (s)",
+               ["KIDNAPPED → next tag seed (dual-tag sighting), median / max (s)",
                 "%s / %s" % (report.fmt(median([e["first_seed_delay"] for e in detected]), 2),
                              report.fmt(maximum([e["first_seed_delay"] for e in detected]), 2))],
-               ["first tag seed → TRACKING, median / max (s)",
+               ["that tag seed → TRACKING, median / max (s)",
                 "%s / %s" % (report.fmt(median([e["track_after_seed"] for e in recovered]), 2),
                              report.fmt(maximum([e["track_after_seed"] for e in recovered]), 2))],
                ["kidnap → TRACKING, median / max (s)",
@@ -272,7 +272,8 @@ def experiment_kidnap(ctx):
                 "%s / %s" % (report.fmt(maximum([e["end_err_xy"] for e in final]), 3),
                              report.fmt(maximum([e["end_err_yaw_deg"] for e in final]), 2))]]
     body = ("Proposed method, factory_kidnap (one kidnap at 21 s) and factory_kidnap_multi (four, at 12, 20, "
-            "30, 45 s), seeds 1..%d each, camera %g Hz. Times are scan stamps (12.5 Hz).\n\n"
+            "30, 45 s), seeds 1..%d each, camera %g Hz. Times are scan stamps (12.5 Hz); a tag seed is applied "
+            "with the first scan after its frame, so 0.00 means on the same scan.\n\n"
             % (ctx.args.kidnap_seeds, ctx.args.camera_rate))
     body += report.md_table(["", "measured"], summary, align=["l", "l"])
     per = [[e["scenario"], str(e["seed"]), "K%d" % e["kidnap"], report.fmt(e["t_kidnap"], 1),
@@ -282,7 +283,7 @@ def experiment_kidnap(ctx):
            for e in rows if e["seed"] == 1]
     body += ("\nSeed 1, each kidnap (fit threshold: the lowest kidnap_min_scan_fit that would have "
              "detected it from the scan fit alone within %d updates):\n\n" % ctx.persistence)
-    body += report.md_table(["scenario", "seed", "kidnap", "t (s)", "→ KIDNAPPED (s)", "→ tag seed (s)",
+    body += report.md_table(["scenario", "seed", "kidnap", "t (s)", "→ KIDNAPPED (s)", "→ next tag seed (s)",
                              "seed → TRACKING (s)", "error after (m)", "fit threshold"], per)
     ctx.table("kidnap", "Kidnaps in the factory", body, rows)
     report.write_csv(os.path.join(ctx.out, "kidnap.csv"), rows, KIDNAP_COLUMNS)

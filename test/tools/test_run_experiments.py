@@ -69,11 +69,13 @@ def test_final_outcome_success_and_twin(tmp_path):
 
 
 def test_kidnap_events(tmp_path):
-    """A kidnap at t = 1: declared at 1.5, first seed at 1.7, TRACKING at 1.7; the
+    """A kidnap at t = 1: declared at 1.5 by an inconsistent seed, next seed at 1.7,
+    TRACKING at 1.7; the
     fit after the kidnap 0.5, 0.4, 0.45 before the declaration."""
     a, b = (0.0, 0.0, 0.0), (5.0, 5.0, 1.0)
     rows = [row(0.0, a, a), row(0.5, a, a), row(1.0, b, a, fit=0.5), row(1.2, b, a, fit=0.4),
-            row(1.4, b, a, fit=0.45), row(1.5, b, a, state="KIDNAPPED", declared=1, reason="2 tag seeds disagree"),
+            row(1.4, b, a, fit=0.45), row(1.5, b, a, state="KIDNAPPED", declared=1, seed="inconsistent",
+                                           reason="2 tag seeds disagree"),
             row(1.6, b, a, state="KIDNAPPED", updated=0), row(1.7, b, b, seed="seeded"),
             row(2.0, b, (5.03, 5.0, 1.0))]
     (e,) = analysis.kidnap_events(write(tmp_path, rows), [1.0], fit_persistence=3)

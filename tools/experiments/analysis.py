@@ -103,7 +103,9 @@ def kidnap_events(run, kidnap_times, fit_persistence=3):
             e["detect_delay"] = float(run.t[det] - tk)
             e["reason"] = run.reason[det]
             after = window & (run.t >= run.t[det])
-            seed = first(np.flatnonzero(after & (seeds != "")))
+            # The next dual-tag sighting: the first seed after the one that
+            # may have declared KIDNAPPED (seeds apply with the next scan).
+            seed = first(np.flatnonzero(after & (run.t > run.t[det]) & (seeds != "")))
             track = first(np.flatnonzero(after & (states == "TRACKING")))
             e["fell_back"] = bool(np.any(run.fell_back[after] > 0))
             e["first_seed_delay"] = None if seed is None else float(run.t[seed] - run.t[det])
