@@ -139,7 +139,7 @@ def experiment_cases(ctx):
                                  "%s: particle variance at the path points (paper Fig. %s)"
                                  % (title, "14" if w == "factory" else "17"), by_method, LABELS)
         plots.particles_at_points(ctx.figure("exp_%s_particles" % w),
-                                  "%s: particles at the path points (paper Fig. 15)" % title, by_method, LABELS)
+                                  "%s: particles at the path points (paper Fig. 15%s)" % (title, "" if w == "factory" else ", for the trap"), by_method, LABELS)
         plots.error_along_path(ctx.figure("exp_%s_error" % w), "%s: pose error along the path" % title,
                                data, LABELS, points)
         tags = [(t[3], t[4]) for t in tagmap.tags_of(sc)]
@@ -349,7 +349,7 @@ def experiment_nominal(ctx):
                      % (hi, len(need), worst))
             if hi < worst:
                 suggested = round(math.floor((hi + worst) / 2 / 0.05) * 0.05, 2)
-                body += "Any value in between separates them, e.g. %.2f.\n" % suggested
+                body += "Any value in between separates them (midpoint %.2f).\n" % suggested
             else:
                 body += "They overlap: the scan fit alone cannot separate them.\n"
     ctx.table("false_alarms", "False KIDNAPPED alarms in nominal runs", body, rows)

@@ -161,6 +161,8 @@ def final_errors(path, title, outcomes, labels):
     ax.axhline(5.0, color="k", ls=":", lw=0.8)
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ax.set_xlim(0.01, max([1.0] + [2 * r["err_xy"] for rows in outcomes.values() for r in rows
+                                   if r["err_xy"] == r["err_xy"]]))
     ax.set_xlabel("final position error (m)")
     ax.set_ylabel("final |yaw error| (deg)")
     ax.grid(True, which="both", alpha=0.3)
@@ -175,8 +177,8 @@ def kidnap_timeline(path, title, run, kidnap_times):
     ax.plot(run.t, _positive(run.err_xy, 1e-3), color="tab:blue", lw=1.2, label="position error")
     for k, tk in enumerate(kidnap_times):
         for a in (ax, axs):
-            a.axvline(tk, color="tab:red", ls="--", lw=1)
-        ax.text(tk, 1.02, "K%d" % (k + 1), transform=ax.get_xaxis_transform(), ha="center", color="tab:red", fontsize=8)
+            a.axvline(tk, color="k", ls="--", lw=0.8)
+        ax.text(tk + 0.3, 0.96, "K%d" % (k + 1), transform=ax.get_xaxis_transform(), ha="left", va="top", fontsize=8)
     ax.set_yscale("log")
     ax.set_ylabel("position error (m)")
     ax.grid(True, which="both", alpha=0.3)
@@ -207,7 +209,7 @@ def scan_fit_distribution(path, title, nominal_fits, kidnapped_fits, threshold, 
                 label="after a kidnap, before KIDNAPPED (%d)" % len(kidnapped_fits))
     ax.axvline(threshold, color="k", ls="--", lw=1, label="kidnap_min_scan_fit = %g (used)" % threshold)
     if suggested is not None and abs(suggested - threshold) > 1e-9:
-        ax.axvline(suggested, color="tab:purple", ls=":", lw=1.5, label="%g (suggested)" % suggested)
+        ax.axvline(suggested, color="tab:purple", ls=":", lw=1.5, label="%g (midpoint of the margin)" % suggested)
     ax.set_yscale("log")
     ax.set_xlabel("scan fit (fraction of beams within kidnap_scan_fit_distance)")
     ax.set_ylabel("density")
