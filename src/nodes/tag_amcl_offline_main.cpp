@@ -108,9 +108,19 @@ int main(int argc, char** argv) {
     }
     tag_amcl::ParticleSpread last_spread;
     char line[256];
+    // Every state change, as the node logs it (a replayed log shows the
+    // kidnap monitor's false alarms, if any).
+    tag_amcl::LocalizationState last_state = localizer.state();
+    int kidnaps = 0;
     const tag_amcl::BagRunSummary summary = tag_amcl::RunLocalizerOnBag(
         options, params, &localizer, [&](const tag_amcl::ScanRecord& r) {
           last_spread = localizer.spread();
+          if (localizer.state() != last_state) {
+            std::printf("t = %.3f: %s -> %s: %s\n", r.stamp, tag_amcl::ToString(last_state).c_str(),
+                        tag_amcl::ToString(localizer.state()).c_str(), localizer.transitionReason().c_str());
+            last_state = localizer.state();
+          }
+          if (r.update.kidnap_declared) ++kidnaps;
           if (!csv) return;
           std::snprintf(line, sizeof(line), "%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%zu,%.4f\n",
                         r.stamp, r.pose_in_map.x, r.pose_in_map.y, r.pose_in_map.yaw,
@@ -122,6 +132,7 @@ int main(int argc, char** argv) {
                 summary.scans_processed, summary.scans_without_odometry);
     std::printf("filter updates: %d, time in filter: %.2f s\n", summary.filter_updates,
                 summary.cpu_seconds_in_filter);
+    std::printf("kidnaps declared: %d\n", kidnaps);
     std::printf("final: %zu particles, sigma x %.3f m, y %.3f m, yaw %.2f deg\n",
                 localizer.particles().size(), last_spread.sigma_x, last_spread.sigma_y,
                 last_spread.sigma_yaw * 180.0 / M_PI);

@@ -23,7 +23,11 @@ struct KidnapMonitorParams {
   bool enabled = true;                   // ~kidnap_detection
   int persistence = 3;                   // updates a condition must hold
   double kidnapped_sigma_xy = 0.5;       // m
-  double min_scan_fit = 0.35;            // fraction of beams, 0 disables the test
+  // Fraction of beams, 0 disables the test. 0.6: a kidnap to a place without
+  // tags in view kept a fit of 0.36-0.52 in the factory (0.35 missed it),
+  // while nominal driving never went below 0.967 in 30 simulated minutes
+  // and the real Intel and ACES logs never below 0.73 (docs/experiments.md).
+  double min_scan_fit = 0.6;
   double scan_fit_distance = 0.25;       // m
   double min_evidence_ratio = 0.0;       // w_fast / w_slow, 0 disables the test
   int kidnap_seed_count = 2;             // inconsistent seeds in a row

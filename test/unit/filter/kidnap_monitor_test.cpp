@@ -52,7 +52,7 @@ KidnapEvidence Spread() {
 }
 KidnapEvidence PoorFit() {
   KidnapEvidence e = Nominal();
-  e.scan_fit = 0.2;  // < min_scan_fit 0.35
+  e.scan_fit = 0.2;  // < min_scan_fit 0.6
   return e;
 }
 KidnapEvidence LowRatio() {
@@ -182,7 +182,7 @@ TEST_P(KidnapMonitorEachKind, DisabledMonitorNeverFires) {
 INSTANTIATE_TEST_SUITE_P(
     Evidence, KidnapMonitorEachKind,
     ::testing::Values(EvidenceKind{"Spread", &Spread, "particle spread 0.6 m > kidnapped_sigma_xy 0.5 m"},
-                      EvidenceKind{"ScanFit", &PoorFit, "only 20 % of the beams fit the map at the estimate (< 35 %)"},
+                      EvidenceKind{"ScanFit", &PoorFit, "only 20 % of the beams fit the map at the estimate (< 60 %)"},
                       EvidenceKind{"EvidenceRatio", &LowRatio, "w_fast / w_slow 0.2 < kidnap_min_evidence_ratio 0.5"}),
     [](const ::testing::TestParamInfo<EvidenceKind>& info) { return std::string(info.param.name); });
 
@@ -202,7 +202,7 @@ TEST(KidnapMonitor, ThresholdsAreStrict) {
   KidnapMonitor monitor(p);
   KidnapEvidence e = Nominal();
   e.sigma_x = 0.5;      // == kidnapped_sigma_xy: not above
-  e.scan_fit = 0.35;    // == min_scan_fit: not below
+  e.scan_fit = 0.6;     // == min_scan_fit: not below
   e.w_slow = 1.0;
   e.w_fast = 0.5;       // == min_evidence_ratio: not below
   EXPECT_FALSE(monitor.update(e));
@@ -511,7 +511,7 @@ TEST_F(LocalizerKidnapTest, NoFalseKidnapOver200NominalUpdatesWithNoisyScansAndO
     const Pose2 estimate = localizer.poseAt(odom);
     worst_error = std::max(worst_error, std::hypot(estimate.x - truth.x, estimate.y - truth.y));
   }
-  // Margins to the thresholds (min_scan_fit 0.35, kidnapped_sigma_xy 0.5 m).
+  // Margins to the thresholds (min_scan_fit 0.6, kidnapped_sigma_xy 0.5 m).
   EXPECT_GT(worst_fit, 0.7);
   EXPECT_LT(worst_spread, 0.25);
   EXPECT_LT(worst_error, 0.15);
