@@ -16,7 +16,7 @@ localization would replace the drift being measured by a jump), scenario seed
      (both with the plugin; landmarks.heading_correction true / false), on
      the corridor with a noisy odometry heading (`noisy_heading` below:
      amcl-style alpha odometry, rotation noise from translation alpha2 =
-     NOISY_ALPHA2 rad^2/m, about 8 deg after 1 m and 48 deg over the drive,
+     NOISY_ALPHA2 rad^2/m, about 8 deg after 1 m and 34 deg over the 18 m drive,
      the paper's "> 20 deg"; the filter's odom_alpha2 raised to match): a
      fixed particle count (min = max = N) for each N in PARTICLES, 20 seeds;
      the accuracy is the RMS position error of each run; "needed" is the
