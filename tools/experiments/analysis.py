@@ -1,9 +1,10 @@
 """Statistics of tag_amcl_sim_run's per-scan CSVs (columns: the program's header)."""
 
-import csv
 import math
 
 import numpy as np
+
+from tag_amcl_tools.sim_run import load_run
 
 NUMERIC = ("t", "truth_x", "truth_y", "truth_yaw", "has_estimate", "x", "y", "yaw", "particles",
            "sigma_x", "sigma_y", "sigma_yaw", "updated", "scan_fit", "kidnap_declared", "fell_back")
@@ -16,21 +17,21 @@ def wrap(a):
 
 
 class RunData:
-    """One run's columns as numpy arrays (state, seed, reason as lists of str)."""
+    """One run's columns as numpy arrays (state, seed, reason as lists of str).
+
+    Read with tag_amcl_tools.sim_run.load_run, the one parser of the program's
+    CSV (raises InputFileError, a ValueError, naming the file and line)."""
 
     def __init__(self, path):
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-        if not rows:
-            raise ValueError("%s has no rows" % path)
+        rows = load_run(path)
         self.path = path
         for key in NUMERIC:
             setattr(self, key, np.array([float(r[key]) for r in rows]))
         self.state = [r["state"] for r in rows]
         self.seed = [r["seed"] for r in rows]
         self.reason = [r["reason"] for r in rows]
-        self.err_xy = np.where(self.has_estimate > 0, np.hypot(self.x - self.truth_x, self.y - self.truth_y), np.nan)
-        self.err_yaw = np.where(self.has_estimate > 0, np.abs(wrap(self.yaw - self.truth_yaw)), np.nan)
+        self.err_xy = np.array([r["pos_err"] for r in rows])
+        self.err_yaw = np.array([r["yaw_err"] for r in rows])
 
     def __len__(self):
         return len(self.t)
