@@ -126,6 +126,13 @@ void FeatureMap::index() {
   compress(&point_pairs, &point_cells_);
   compress(&line_near, &line_near_);
   compress(&point_near, &point_near_);
+  // The candidates' positions in list order: the weighting streams them.
+  near_point_x_.clear();
+  near_point_y_.clear();
+  for (const int id : point_near_.ids) {
+    near_point_x_.push_back(point_x_[id]);
+    near_point_y_.push_back(point_y_[id]);
+  }
 }
 
 }  // namespace tag_amcl

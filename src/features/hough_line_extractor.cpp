@@ -52,6 +52,7 @@ HoughLineExtractor::HoughLineExtractor(const HoughLineExtractorParams& params) :
   half_facing_ = std::acos(params_.min_facing_cos);
   cos_.resize(n_theta_);
   sin_.resize(n_theta_);
+  bins_.resize(n_theta_);
   for (int k = 0; k < n_theta_; ++k) {
     const double theta = k * 2.0 * M_PI / n_theta_;
     cos_[k] = std::cos(theta);
@@ -68,13 +69,25 @@ void HoughLineExtractor::vote(int i, int sign) {
   const int k0 = static_cast<int>(std::ceil((facing - half_facing_) / step));
   const int k1 = static_cast<int>(std::floor((facing + half_facing_) / step));
   const double inv_res = 1.0 / params_.rho_resolution;
-  int k = ((k0 % n_theta_) + n_theta_) % n_theta_;
-  for (int kk = k0; kk <= k1; ++kk, ++k) {
-    if (k == n_theta_) k = 0;
-    const double rho = px * cos_[k] + py * sin_[k];
-    const int b = static_cast<int>((rho - rho_min_) * inv_res);
-    if (b < 0 || b >= n_rho_) continue;
-    accumulator_[static_cast<size_t>(k) * n_rho_ + b] += sign;
+  const double offset = -rho_min_ * inv_res;
+  const double cx = px * inv_res, cy = py * inv_res;
+  // The theta range as at most two runs without wrap-around; the bins of a
+  // run are computed in one loop the compiler vectorises, then scattered.
+  int first = ((k0 % n_theta_) + n_theta_) % n_theta_;
+  int remaining = k1 - k0 + 1;
+  while (remaining > 0) {
+    const int run = std::min(remaining, n_theta_ - first);
+    for (int t = 0; t < run; ++t) {
+      bins_[t] = static_cast<int>(cx * cos_[first + t] + cy * sin_[first + t] + offset);
+    }
+    for (int t = 0; t < run; ++t) {
+      const int b = bins_[t];
+      if (static_cast<unsigned>(b) < static_cast<unsigned>(n_rho_)) {
+        accumulator_[static_cast<size_t>(first + t) * n_rho_ + b] += sign;
+      }
+    }
+    remaining -= run;
+    first = 0;
   }
 }
 

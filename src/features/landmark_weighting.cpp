@@ -138,20 +138,31 @@ double LandmarkWeighting::pointMahalanobis2(const PreparedPoint& m, double x, do
                                             int* best) const {
   *best = -1;
   double best_d2 = params_.gate_chi2;
+  // The measured point in the map, M = R m + t. The residual in base_link,
+  // R^T (M - q), has the quadratic form e^T (R I R^T) e with e = M - q: the
+  // information matrix is turned once here instead of every candidate.
+  const double mx = x + c * m.x - s * m.y, my = y + s * m.x + c * m.y;
   int i, j;
-  if (!map_.cellOf(x + c * m.x - s * m.y, y + s * m.x + c * m.y, &i, &j)) return best_d2;
-  const double* point_x = map_.pointX();
-  const double* point_y = map_.pointY();
-  for (const int k : map_.pointCandidates(map_.cellIndex(i, j))) {
-    // Predicted in base_link: R^T (q - t).
-    const double qx = point_x[k] - x, qy = point_y[k] - y;
-    const double dx = m.x - (c * qx + s * qy), dy = m.y - (-s * qx + c * qy);
-    const double d2 = m.i_xx * dx * dx + 2.0 * m.i_xy * dx * dy + m.i_yy * dy * dy;
+  if (!map_.cellOf(mx, my, &i, &j)) return best_d2;
+  const double cc = c * c, ss = s * s, cs = c * s;
+  const double r_xx = cc * m.i_xx - 2.0 * cs * m.i_xy + ss * m.i_yy;
+  const double r_xy = cs * (m.i_xx - m.i_yy) + (cc - ss) * m.i_xy;
+  const double r_yy = ss * m.i_xx + 2.0 * cs * m.i_xy + cc * m.i_yy;
+  const int cell = map_.cellIndex(i, j);
+  const FeatureIndexRange ids = map_.pointCandidates(cell);
+  const double* qx = map_.pointCandidateX(cell);
+  const double* qy = map_.pointCandidateY(cell);
+  const size_t n = ids.size();
+  size_t best_q = n;
+  for (size_t q = 0; q < n; ++q) {
+    const double ex = mx - qx[q], ey = my - qy[q];
+    const double d2 = r_xx * ex * ex + 2.0 * r_xy * ex * ey + r_yy * ey * ey;
     if (d2 < best_d2) {
       best_d2 = d2;
-      *best = k;
+      best_q = q;
     }
   }
+  if (best_q < n) *best = ids.begin()[best_q];
   return best_d2;
 }
 

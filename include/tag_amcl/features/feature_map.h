@@ -85,6 +85,10 @@ class FeatureMap {
   // What association compares with: the features of the cell's neighbourhood.
   FeatureIndexRange lineCandidates(int cell) const { return Range(line_near_, cell); }
   FeatureIndexRange pointCandidates(int cell) const { return Range(point_near_, cell); }
+  // The same candidates' positions, contiguous (pointCandidateX(cell)[q] is
+  // the x of pointCandidates(cell).begin()[q]).
+  const double* pointCandidateX(int cell) const { return near_point_x_.data() + point_near_.start[cell]; }
+  const double* pointCandidateY(int cell) const { return near_point_y_.data() + point_near_.start[cell]; }
 
   // Line parameters and point positions as flat arrays for the per-particle loop.
   const double* lineAlpha() const { return line_alpha_.data(); }
@@ -113,6 +117,7 @@ class FeatureMap {
   std::vector<MapPoint> points_;
   CellLists line_cells_, point_cells_, line_near_, point_near_;
   std::vector<double> line_alpha_, line_cos_, line_sin_, line_c_, point_x_, point_y_;
+  std::vector<double> near_point_x_, near_point_y_;  // parallel to point_near_.ids
 };
 
 }  // namespace tag_amcl

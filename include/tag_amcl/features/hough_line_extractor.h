@@ -78,6 +78,7 @@ class HoughLineExtractor {
   int n_theta_ = 0;
   double half_facing_ = 0.0;  // rad, acos(min_facing_cos)
   std::vector<double> cos_, sin_;
+  std::vector<int> bins_;  // scratch of vote(): rho bin per theta of a run
   // Per call.
   const LinePointSet* points_ = nullptr;
   double origin_x_ = 0.0, origin_y_ = 0.0, rho_min_ = 0.0;
