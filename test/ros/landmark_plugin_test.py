@@ -122,9 +122,11 @@ class LandmarkPluginTest(unittest.TestCase):
         truth = support.TopicLog("/ground_truth", Odometry, queue_size=5000)
         node = support.NodeProcess(NODE, params, log_dir=self.tmp)
         try:
-            loaded = self.rosout.find(r"measurement plugin 'landmarks' \(%s\) loaded" % PLUGIN_TYPE,
-                                      node="/" + NODE, min_level=0, timeout=30.0)
-            self.assertIsNotNone(loaded, "no load message: " + node.stderr()[-2000:])
+            # On stdout: an INFO at start-up can go out on /rosout before any
+            # subscriber is connected to the new node.
+            loaded = re.compile(r"measurement plugin 'landmarks' \(%s\) loaded" % PLUGIN_TYPE)
+            self.assertTrue(support.wait_until(lambda: loaded.search(node.stdout()), 30.0, period=0.1),
+                            "no load message: " + node.stdout()[-2000:] + node.stderr()[-2000:])
             self.assertTrue(support.wait_until(
                 lambda: support.subscriber_count("/omnicam/image_raw") >= 1 and
                 support.subscriber_count("/scan") >= 1, 20.0), "the node did not subscribe")
