@@ -147,7 +147,8 @@ class LandmarkPluginTest(unittest.TestCase):
 
     def test_20_plugin_loaded_and_reweights(self):
         data = self.run_bag()
-        said = [m.msg for m in self.rosout.since(0) if m.name == "/" + NODE and "landmarks" in m.msg]
+        # The node's own output (start-up INFO lines can miss /rosout).
+        said = [l for l in data["log"].splitlines() if "landmarks" in l]
         self.assertTrue(any(re.search(r"landmarks: feature map loaded from .*: 4 lines, \d+ points", m) for m in said),
                         said)
         last_report = values(data["plugin"].last()) if data["plugin"].last() else None
