@@ -191,6 +191,7 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   }
 
   bool update = false;
+  bool moved = false;  // the motion model was applied (not the first scan)
   if (!has_odom_reference_) {
     // First scan after (re)initialisation: anchor odometry, weigh, no motion.
     odom_at_last_update_ = odom_pose;
@@ -205,27 +206,18 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
     // pass without an update.)
     update = std::hypot(dx, dy) > params_.update_min_d || std::fabs(da) > params_.update_min_a ||
              force_update_;
-    if (update) filter_.applyMotion(*motion_model_, odom_at_last_update_, odom_pose);
-    if (update && !reweighters_.empty()) {
-      const ReweightContext context = reweightContext(odom_pose, scan);
-      for (const auto& r : reweighters_) {
-        HeadingHint hint;
-        if (!r->headingHint(context, filter_.particles(), &hint) || !std::isfinite(hint.yaw) ||
-            !(hint.sigma >= 0.0)) {
-          continue;
-        }
-        ParticleSet& set = filter_.mutableParticles();
-        for (size_t i = 0; i < set.size(); ++i) {
-          set.yaw()[i] = NormalizeAngle(hint.yaw + rng_.gaussian(hint.sigma));
-        }
-        result.heading_hint_applied = true;
-        break;  // one heading: the first reweighter that offers it
-      }
+    if (update) {
+      filter_.applyMotion(*motion_model_, odom_at_last_update_, odom_pose);
+      moved = true;
     }
   }
   force_update_ = false;
   if (!update) return result;
   odom_at_last_update_ = odom_pose;
+  // What the measurement plugins see of this update (built once for both hooks).
+  const ReweightContext context =
+      reweighters_.empty() ? ReweightContext() : reweightContext(odom_pose, scan);
+  if (moved) result.heading_hint_applied = applyHeadingHint(context);
 
   result.valid_beams = SelectBeams(scan, beam_selection_, &beams_);
   result.used_beams = static_cast<int>(beams_.size());
@@ -234,11 +226,8 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   // A scan without usable beams still carries the motion; it just cannot
   // reweigh (the shell warns).
   const bool weighed = filter_.applyMeasurement(sensor_model_.get(), beams_);
-  if (!reweighters_.empty()) {
-    const ReweightContext context = reweightContext(odom_pose, scan);
-    for (const auto& r : reweighters_) {
-      if (r->reweight(context, &filter_.mutableParticles())) ++result.reweighted;
-    }
+  for (const auto& r : reweighters_) {
+    if (r->reweight(context, &filter_.mutableParticles())) ++result.reweighted;
   }
   // The estimate comes from the weighted posterior, before resampling: the
   // resampled set describes the same belief with added sampling noise (amcl
@@ -252,6 +241,20 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   if (!result.fell_back_to_global) updateState();
   if (weighed) monitorKidnap(scan.stamp, &result);
   return result;
+}
+
+bool Localizer::applyHeadingHint(const ReweightContext& context) {
+  for (const auto& r : reweighters_) {
+    HeadingHint hint;
+    if (!r->headingHint(context, filter_.particles(), &hint) || !std::isfinite(hint.yaw) ||
+        !(hint.sigma >= 0.0)) {
+      continue;
+    }
+    ParticleSet& set = filter_.mutableParticles();
+    for (size_t i = 0; i < set.size(); ++i) set.yaw()[i] = NormalizeAngle(hint.yaw + rng_.gaussian(hint.sigma));
+    return true;  // one heading: the first reweighter that offers it
+  }
+  return false;
 }
 
 ReweightContext Localizer::reweightContext(const Pose2& odom_pose, const LaserScan& scan) const {

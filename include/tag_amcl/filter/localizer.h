@@ -134,6 +134,8 @@ class Localizer {
                         ScanUpdate* result);
   double scanFit() const;
   ReweightContext reweightContext(const Pose2& odom_pose, const LaserScan& scan) const;
+  // The first reweighter's heading hint, if any, redraws every particle's yaw.
+  bool applyHeadingHint(const ReweightContext& context);
   void monitorKidnap(double stamp, ScanUpdate* result);
   void reweightBySeed(const Pose2& seed, const Eigen::Matrix3d& covariance);
 
