@@ -162,23 +162,7 @@ bool LandmarkReweighter::reweight(const ReweightContext& context, ParticleSet* p
   if (!context.scan || particles->empty()) return false;
   observe(context);
   const Clock::time_point start = Clock::now();
-  // LandmarkWeighting::reweight with the count of features kept.
-  stats_.features_used = weighting_.prepare(observation_);
-  bool reweighted = false;
-  if (stats_.features_used > 0) {
-    const size_t n = particles->size();
-    if (log_likelihood_.size() < n) log_likelihood_.resize(n);
-    double* ll = log_likelihood_.data();
-    weighting_.computeLogLikelihood(*particles, ll);
-    double max_ll = -INFINITY;
-    for (size_t i = 0; i < n; ++i) max_ll = std::max(max_ll, ll[i]);
-    if (std::isfinite(max_ll)) {
-      double* w = particles->weight();
-      for (size_t i = 0; i < n; ++i) w[i] *= std::exp(ll[i] - max_ll);
-      particles->normalizeWeights();
-      reweighted = true;
-    }
-  }
+  const bool reweighted = weighting_.reweight(observation_, particles, &stats_.features_used);
   stats_.reweighted = reweighted;
   if (reweighted) ++stats_.reweighted_updates;
   stats_.weight_ms = MillisecondsSince(start);

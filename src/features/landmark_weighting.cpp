@@ -211,9 +211,12 @@ double LandmarkWeighting::logLikelihood(const Pose2& pose, std::vector<FeatureAs
   return total;
 }
 
-bool LandmarkWeighting::reweight(const LandmarkObservation& observation, ParticleSet* particles) {
+bool LandmarkWeighting::reweight(const LandmarkObservation& observation, ParticleSet* particles,
+                                 int* features_used) {
   const size_t n = particles->size();
-  if (n == 0 || prepare(observation) == 0) return false;
+  const int used = n == 0 ? 0 : static_cast<int>(prepare(observation));
+  if (features_used) *features_used = used;
+  if (used == 0) return false;
   if (scratch_.size() < n) scratch_.resize(n);
   double* ll = scratch_.data();
   computeLogLikelihood(*particles, ll);

@@ -141,7 +141,6 @@ class LandmarkReweighter : public ParticleReweighter {
   bool observed_ = false;
   LandmarkObservation observation_;
   LandmarkUpdateStats stats_;
-  std::vector<double> log_likelihood_;  // per particle, grown once
 };
 
 }  // namespace tag_amcl

@@ -85,8 +85,9 @@ class LandmarkWeighting {
   void computeLogLikelihood(const ParticleSet& particles, double* log_likelihood) const;
 
   // prepare + computeLogLikelihood + w_i *= exp(ll_i - max ll), normalised.
-  // Returns false (weights unchanged) when no feature is usable.
-  bool reweight(const LandmarkObservation& observation, ParticleSet* particles);
+  // Returns false (weights unchanged) when no feature is usable;
+  // *features_used (if given): how many prepare() kept.
+  bool reweight(const LandmarkObservation& observation, ParticleSet* particles, int* features_used = nullptr);
 
   // The same log-likelihood at one pose, with what each feature matched.
   double logLikelihood(const Pose2& base_in_map, std::vector<FeatureAssociation>* associations = nullptr) const;
