@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/features/feature_map_builder.h"
 #include "tag_amcl/features/landmark_extractor.h"
@@ -41,20 +42,10 @@
 namespace tag_amcl {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-struct Stats {
-  double median = 0.0, p95 = 0.0;  // ms
-};
-
-Stats Summarise(std::vector<double> ms) {
-  std::sort(ms.begin(), ms.end());
-  Stats s;
-  if (ms.empty()) return s;
-  s.median = ms[ms.size() / 2];
-  s.p95 = ms[std::min(ms.size() - 1, static_cast<size_t>(std::ceil(0.95 * ms.size())) - 1)];
-  return s;
-}
+using bench::Clock;
+using bench::CpuModel;
+using bench::MsSince;
+using bench::Stats;
 
 // Times `work(k)` for k = 0 .. reps - 1 (each call one repetition).
 Stats Time(int reps, const std::function<void(int)>& work) {
@@ -62,24 +53,15 @@ Stats Time(int reps, const std::function<void(int)>& work) {
   for (int k = 0; k < reps; ++k) {
     const auto t0 = Clock::now();
     work(k);
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    ms.push_back(MsSince(t0, Clock::now()));
   }
-  return Summarise(ms);
+  return bench::Summarize(ms);
 }
 
 void Report(const char* name, const Stats& s, double goal_ms = -1.0) {
   std::printf("%-44s median %8.3f ms   p95 %8.3f ms", name, s.median, s.p95);
   if (goal_ms > 0.0) std::printf("   goal <= %.1f ms: %s", goal_ms, s.median <= goal_ms ? "PASS" : "FAIL");
   std::printf("\n");
-}
-
-std::string CpuModel() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  }
-  return "unknown CPU";
 }
 
 // The package's source: <workspace>/src/tag_amcl for <workspace>/devel/lib/tag_amcl/features_bench.
@@ -222,9 +204,9 @@ int Main(int argc, char** argv) {
   }
   char name[96];
   std::snprintf(name, sizeof(name), "weighting: log-likelihood, %d particles", n_particles);
-  Report(name, Summarise(ll_ms), n_particles == 2000 ? 1.0 : -1.0);
+  Report(name, bench::Summarize(ll_ms), n_particles == 2000 ? 1.0 : -1.0);
   std::snprintf(name, sizeof(name), "weighting: reweight, %d particles", n_particles);
-  Report(name, Summarise(reweight_ms));
+  Report(name, bench::Summarize(reweight_ms));
   std::printf("%-44s %.1f\n", "  features used per update", static_cast<double>(used) / reps);
 
   MainDirectionEstimator heading(MainDirectionParams{}, map);
