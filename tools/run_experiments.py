@@ -364,7 +364,7 @@ def monitor_params(extra):
     import yaml
     with open(os.path.join(ROOT, "config", "robotino.yaml")) as f:
         cfg = yaml.safe_load(f) or {}
-    defaults = {"kidnap_persistence": 3, "kidnapped_sigma_xy": 0.5, "kidnap_min_scan_fit": 0.35,
+    defaults = {"kidnap_persistence": 3, "kidnapped_sigma_xy": 0.5, "kidnap_min_scan_fit": 0.6,
                 "kidnap_scan_fit_distance": 0.25, "kidnap_seed_count": 2}  # filter/kidnap_monitor.h
     return {k: extra.get(k, cfg.get(k, v)) for k, v in defaults.items()}
 
