@@ -51,19 +51,14 @@ std::string CheckQuad(const std::array<Eigen::Vector2d, 4>& c) {
 // a tag of half-size `h` at `tag_in_camera` (our tag frame) projected through
 // the full camera model.
 double ReprojectionError(const Eigen::Isometry3d& tag_in_camera, double h, const std::vector<cv::Point2d>& pixels,
-                         const cv::Matx33d& K, const std::vector<double>& D, bool fisheye) {
+                         const LensDistortion& lens) {
   std::vector<cv::Point3d> in_camera;
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector3d p = tag_in_camera * TagCorner(k, h);
     in_camera.emplace_back(p.x(), p.y(), p.z());
   }
   std::vector<cv::Point2d> projected;
-  const cv::Vec3d zero(0.0, 0.0, 0.0);
-  if (fisheye) {
-    cv::fisheye::projectPoints(in_camera, projected, zero, zero, K, D);
-  } else {
-    cv::projectPoints(in_camera, zero, zero, K, D, projected);
-  }
+  lens.project(in_camera, &projected);
   double sum_sq = 0.0;
   for (int k = 0; k < 4; ++k) {
     const cv::Point2d d = projected[k] - pixels[k];
@@ -74,10 +69,18 @@ double ReprojectionError(const Eigen::Isometry3d& tag_in_camera, double h, const
 
 }  // namespace
 
-TagPoseEstimator::TagPoseEstimator(const CameraCalibration& calibration) : calibration_(calibration) {
+namespace {
+
+const CameraCalibration& Validated(const CameraCalibration& calibration) {
   const std::vector<std::string> errors = ValidateCameraCalibration(calibration);
   if (!errors.empty()) throw std::invalid_argument("TagPoseEstimator: camera calibration: " + errors.front());
+  return calibration;
 }
+
+}  // namespace
+
+TagPoseEstimator::TagPoseEstimator(const CameraCalibration& calibration)
+    : calibration_(Validated(calibration)), lens_(calibration) {}
 
 bool TagPoseEstimator::estimate(const TagDetection& detection, double tag_size, Eigen::Isometry3d* tag_in_camera,
                                 double* reprojection_error_px, std::string* why_not) const {
@@ -89,30 +92,9 @@ bool TagPoseEstimator::estimate(const TagDetection& detection, double tag_size, 
     return Fail(why_not, "tag " + std::to_string(detection.id) + ": " + quad_problem);
   }
 
-  cv::Matx33d K;
-  cv::eigen2cv(calibration_.K, K);
-  const std::string& model = calibration_.distortion_model;
-  const bool fisheye = model == "equidistant";
-  // OpenCV's coefficient vectors: 5 (plumb_bob), 8 (rational_polynomial), 4 (fisheye).
-  std::vector<double> D;
-  if (model != "none") {
-    D = calibration_.D;
-    D.resize(model == "rational_polynomial" ? 8 : fisheye ? 4 : 5, 0.0);
-  }
-
   std::vector<cv::Point2d> pixels(4), normalised;
   for (int k = 0; k < 4; ++k) pixels[k] = cv::Point2d(detection.corners[k].x(), detection.corners[k].y());
-  const cv::TermCriteria precise(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12);
-  if (fisheye) {
-    cv::fisheye::undistortPoints(pixels, normalised, K, D, cv::noArray(), cv::noArray(), precise);
-  } else if (D.empty()) {
-    cv::undistortPoints(pixels, normalised, K, cv::noArray());
-  } else {
-    cv::undistortPoints(pixels, normalised, K, D, cv::noArray(), cv::noArray(), precise);
-  }
-  for (const cv::Point2d& p : normalised) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return Fail(why_not, "undistortion of a corner failed");
-  }
+  if (!lens_.undistort(pixels, &normalised)) return Fail(why_not, "undistortion of a corner failed");
 
   // SOLVEPNP_IPPE_SQUARE wants the object points (-s/2, s/2), (s/2, s/2),
   // (s/2, -s/2), (-s/2, -s/2) in this order. They are given in the "solver
@@ -154,7 +136,7 @@ bool TagPoseEstimator::estimate(const TagDetection& detection, double tag_size, 
     Eigen::Isometry3d candidate = Eigen::Isometry3d::Identity();
     candidate.linear() = r * tag_in_solver_frame;
     candidate.translation() = Eigen::Vector3d(tvec[0], tvec[1], tvec[2]);
-    const double error = ReprojectionError(candidate, h, pixels, K, D, fisheye);
+    const double error = ReprojectionError(candidate, h, pixels, lens_);
     if (error < best_error) {
       best_error = error;
       pose = candidate;

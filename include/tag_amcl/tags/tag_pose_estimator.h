@@ -21,6 +21,7 @@
 #include <string>
 
 #include "tag_amcl/camera/camera_calibration.h"
+#include "tag_amcl/camera/lens_distortion.h"
 #include "tag_amcl/tags/apriltag_detector.h"
 #include "tag_amcl/tags/tag_observation.h"
 
@@ -48,6 +49,7 @@ class TagPoseEstimator {
 
  private:
   CameraCalibration calibration_;
+  LensDistortion lens_;
 };
 
 // The detection seen from base_link (x forward, y left, z up; the floor is
