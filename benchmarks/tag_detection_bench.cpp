@@ -3,7 +3,8 @@
 // for every detection (what tag_localizer_node does per image before the
 // solver), on rendered C920 frames of the distance_sweep world with its two
 // 0.16 m tags 2 m ahead, at 1280x720 and 1920x1080, for several
-// quad_decimate values and thread counts. Prints median and p95 over the
+// quad_decimate values and thread counts, with and without the pattern
+// alignment of the corners (refine_corners). Prints median and p95 over the
 // repetitions and the machine it ran on (DESIGN.md: benchmarks print
 // figures, not verdicts of a test; exits 0 either way). Goal (issue 4):
 // 1280x720 with two tags, 2 threads, median <= 15 ms.
@@ -12,7 +13,7 @@
 //   tag_detection_bench [--scenario scenarios/distance_sweep.yaml]
 //                       [--calibration-1080 config/cameras/c920_1920x1080.yaml]
 //                       [--reps N] [--decimates 1,1.5,2,3] [--threads 1,2] [--sigmas 0,0.8]
-//                       [--range M] [--profile DECIMATE:THREADS:HEIGHT[:SIGMA]]
+//                       [--refine 0,1] [--range M] [--profile DECIMATE:THREADS:HEIGHT[:SIGMA[:REFINE]]]
 //                       [--write-frames DIR]
 // --profile loops forever on one configuration (for perf); --write-frames
 // saves the two rendered frames as PNG.
@@ -39,6 +40,7 @@
 #include "tag_amcl/sim/camera_renderer.h"
 #include "tag_amcl/sim/pose3.h"
 #include "tag_amcl/sim/scenario_loader.h"
+#include "tag_amcl/sim/tag_family.h"
 #include "tag_amcl/sim/world.h"
 #include "tag_amcl/tags/apriltag_detector.h"
 #include "tag_amcl/tags/tag_pose_estimator.h"
@@ -73,12 +75,14 @@ struct Timing {
 };
 
 Timing Run(const Frame& frame, const Eigen::Isometry3d& optical_in_base, double decimate, double sigma, int threads,
-           int reps, double tag_size) {
+           bool refine, int reps, double tag_size) {
   AprilTagDetectorParams params;
+  params.refine_corners = refine;
   params.quad_decimate = decimate;
   params.quad_sigma = sigma;
   params.nthreads = threads;
   AprilTagDetector detector(params);
+  detector.setCalibration(frame.calibration);
   const TagPoseEstimator estimator(frame.calibration);
   std::vector<double> total, detect, estimate;
   Timing t;
@@ -107,12 +111,39 @@ Timing Run(const Frame& frame, const Eigen::Isometry3d& optical_in_base, double 
   return t;
 }
 
+// The corner refinement alone (TagCornerRefiner::refine on libapriltag's
+// corners of the frame's tags, template cache warm), per tag, with the
+// frame's lens model and as if the image were undistorted.
+void TimeRefinement(const Frame& frame, int reps) {
+  AprilTagDetectorParams params;
+  params.refine_corners = false;
+  const std::vector<TagDetection> detections = AprilTagDetector(params).detect(frame.image);
+  if (detections.empty()) return;
+  const TagFamily family(detections[0].family);
+  TagCornerRefiner refiner{TagCornerRefinerParams{}};
+  const LensDistortion lens(frame.calibration);
+  for (const LensDistortion* model : {&lens, static_cast<const LensDistortion*>(nullptr)}) {
+    int refined = 0;
+    const Stats s = TimeIt(reps, 3, [&] {
+      refined = 0;
+      for (const TagDetection& d : detections) {
+        auto corners = d.corners;
+        refined += refiner.refine(frame.image, family.pattern(d.id), model, &corners) ? 1 : 0;
+      }
+    });
+    std::printf("%-10s corner refinement, %s: %d of %zu tags refined, %.3f / %.3f ms per tag (median / p95)\n",
+                frame.name.c_str(), model ? "through the lens model" : "no lens model", refined, detections.size(),
+                s.median / detections.size(), s.p95 / detections.size());
+  }
+}
+
 int Main(int argc, char** argv) {
   std::string scenario_path = "scenarios/distance_sweep.yaml";
   std::string calibration_1080 = "config/cameras/c920_1920x1080.yaml";
   std::vector<double> decimates = {1.0, 1.5, 2.0, 3.0};
   std::vector<double> threads = {1, 2};
   std::vector<double> sigmas = {0.0, 0.8};
+  std::vector<double> refines = {0, 1};
   int reps = 100;
   double range = 2.0;
   std::string profile, frames_dir;
@@ -131,6 +162,7 @@ int Main(int argc, char** argv) {
     else if (arg == "--decimates") decimates = ParseList(next());
     else if (arg == "--threads") threads = ParseList(next());
     else if (arg == "--sigmas") sigmas = ParseList(next());
+    else if (arg == "--refine") refines = ParseList(next());
     else if (arg == "--range") range = std::atof(next().c_str());
     else if (arg == "--profile") profile = next();
     else if (arg == "--write-frames") frames_dir = next();
@@ -161,7 +193,8 @@ int Main(int argc, char** argv) {
     const double sigma = p.size() > 3 ? p[3] : 0.0;
     std::fprintf(stderr, "profiling %s, quad_decimate %.2f, %d threads, quad_sigma %.2f: Ctrl-C to stop\n",
                  frame.name.c_str(), p[0], static_cast<int>(p[1]), sigma);
-    for (;;) Run(frame, optical_in_base, p[0], sigma, static_cast<int>(p[1]), 1000, tag_size);
+    const bool refine = p.size() > 4 && p[4] != 0.0;
+    for (;;) Run(frame, optical_in_base, p[0], sigma, static_cast<int>(p[1]), refine, 1000, tag_size);
   }
 
   char host[256] = "";
@@ -170,25 +203,32 @@ int Main(int argc, char** argv) {
               sysconf(_SC_NPROCESSORS_ONLN), host, LoadAverage().c_str());
   std::printf("frames: %s world, %zu tags of %.2f m, camera %.1f m from them, %d repetitions (+3 warm-up)\n",
               scenario.name.c_str(), world.tags().size(), tag_size, range, reps);
-  std::printf("%-10s %8s %6s %7s %5s | %-15s | %-15s | %-15s\n", "frame", "decimate", "sigma", "threads", "tags",
-              "total med/p95", "detect med/p95", "pose med/p95");
+  std::printf("%-10s %8s %6s %7s %6s %5s | %-15s | %-15s | %-15s\n", "frame", "decimate", "sigma", "threads",
+              "refine", "tags", "total med/p95", "detect med/p95", "pose med/p95");
   for (const Frame& frame : frames) {
     for (double sigma : sigmas) {
       for (double decimate : decimates) {
         for (double th : threads) {
-          const Timing t = Run(frame, optical_in_base, decimate, sigma, static_cast<int>(th), reps, tag_size);
-          std::printf("%-10s %8.2f %6.2f %7d %5zu | %6.2f / %6.2f | %6.2f / %6.2f | %6.3f / %6.3f  ms\n",
-                      frame.name.c_str(), decimate, sigma, static_cast<int>(th), t.detections, t.total.median,
-                      t.total.p95, t.detect.median, t.detect.p95, t.estimate.median, t.estimate.p95);
-          if (frame.calibration.height == 720 && decimate == 2.0 && static_cast<int>(th) == 2) {
-            std::printf("  goal (1280x720, two tags, 2 threads, median <= 15 ms) at quad_decimate 2, quad_sigma %.2f: "
-                        "%.2f ms %s\n",
-                        sigma, t.total.median, t.total.median <= 15.0 ? "PASS" : "FAIL");
+          for (double refine : refines) {
+            const Timing t =
+                Run(frame, optical_in_base, decimate, sigma, static_cast<int>(th), refine != 0.0, reps, tag_size);
+            std::printf("%-10s %8.2f %6.2f %7d %6s %5zu | %6.2f / %6.2f | %6.2f / %6.2f | %6.3f / %6.3f  ms\n",
+                        frame.name.c_str(), decimate, sigma, static_cast<int>(th), refine != 0.0 ? "yes" : "no",
+                        t.detections, t.total.median, t.total.p95, t.detect.median, t.detect.p95, t.estimate.median,
+                        t.estimate.p95);
+            const AprilTagDetectorParams defaults;
+            if (frame.calibration.height == 720 && static_cast<int>(th) == 2 && decimate == defaults.quad_decimate &&
+                sigma == defaults.quad_sigma && (refine != 0.0) == defaults.refine_corners) {
+              std::printf("  goal (1280x720, two tags, 2 threads, median <= 15 ms) with the detector's defaults: "
+                          "%.2f ms %s\n",
+                          t.total.median, t.total.median <= 15.0 ? "PASS" : "FAIL");
+            }
           }
         }
       }
     }
   }
+  for (const Frame& frame : frames) TimeRefinement(frame, reps);
   return 0;
 }
 

@@ -393,6 +393,8 @@ def run_program(args, output_dir, extra_tags):
         command += ["--tag-supersampling", str(args.tag_supersampling)]
     if args.noise_sigma is not None:
         command += ["--noise-sigma", str(args.noise_sigma)]
+    if args.no_refine_corners:
+        command += ["--no-refine-corners"]
     for tag in extra_tags:
         command += ["--add-tag", tag]
     print("running:", " ".join(command), flush=True)
@@ -436,6 +438,8 @@ def main():
     parser.add_argument("--no-extra-run", action="store_true", help="only the scenario's own tags")
     parser.add_argument("--tag-supersampling", type=int, help="override the scenario's (diagnostic)")
     parser.add_argument("--noise-sigma", type=float, help="override the scenario's pixel noise (diagnostic)")
+    parser.add_argument("--no-refine-corners", action="store_true",
+                        help="libapriltag's corners, no pattern alignment (the comparison)")
     parser.add_argument("--from-csv", metavar="DIR", help="read DIR/poses.csv and DIR/tags.csv, run nothing")
     parser.add_argument("--figure", help="PNG path (default OUTPUT_DIR/tag_accuracy.png)")
     parser.add_argument("--no-plot", action="store_true")

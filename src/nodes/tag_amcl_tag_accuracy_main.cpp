@@ -46,7 +46,7 @@ void Usage() {
   std::cerr
       << "usage: tag_amcl_tag_accuracy --scenario SCENARIO.yaml --output-dir DIR\n"
          "         [--repetitions N] [--distances D1,D2,...] [--seed N]\n"
-         "         [--jitter-xy M] [--jitter-yaw-deg DEG] [--quad-decimate F]\n"
+         "         [--jitter-xy M] [--jitter-yaw-deg DEG] [--quad-decimate F] [--no-refine-corners]\n"
          "         [--dual-pair ID_A,ID_B] [--add-tag ID,X,Y,Z,YAW_DEG]... [--save-images]\n"
          "         [--tag-supersampling N] [--noise-sigma GREY]\n"
          "Writes DIR/poses.csv (one row per distance, repetition and method: single:<id>,\n"
@@ -57,7 +57,8 @@ void Usage() {
          "+-jitter-xy (default 0.02 m) in x and y and +-jitter-yaw-deg (default 1) in yaw;\n"
          "errors are taken against each repetition's true pose. --add-tag puts one more\n"
          "tag (same family and size) into the world and the tag map; --tag-supersampling\n"
-         "and --noise-sigma override the scenario's camera rendering (diagnostics).\n";
+         "and --noise-sigma override the scenario's camera rendering (diagnostics);\n"
+         "--no-refine-corners keeps libapriltag's corners (no pattern alignment).\n";
 }
 
 [[noreturn]] void Fail(const std::string& message) {
@@ -139,6 +140,7 @@ struct Options {
   double jitter_xy = 0.02;                 // m
   double jitter_yaw = 1.0 * M_PI / 180.0;  // rad
   double quad_decimate = -1.0;             // <= 0: the detector's default
+  bool refine_corners = true;
   double noise_sigma = -1.0;               // < 0: the scenario's
   int tag_supersampling = 0;               // 0: the scenario's
   std::vector<int> dual_pair;              // empty: the world's first two tags
@@ -169,6 +171,7 @@ Options ParseOptions(int argc, char** argv) {
     } else if (arg == "--jitter-xy") o.jitter_xy = number("--jitter-xy");
     else if (arg == "--jitter-yaw-deg") o.jitter_yaw = number("--jitter-yaw-deg") * M_PI / 180.0;
     else if (arg == "--quad-decimate") o.quad_decimate = number("--quad-decimate");
+    else if (arg == "--no-refine-corners") o.refine_corners = false;
     else if (arg == "--dual-pair") {
       const std::vector<double> v = ParseList(next("--dual-pair"), "--dual-pair");
       if (v.size() != 2) Fail("--dual-pair takes two tag ids, ID_A,ID_B");
@@ -243,6 +246,7 @@ class Experiment {
         detector_(DetectorParams(options, tag_map_)),
         estimator_(scenario.camera.calibration),
         solver_rng_(FrameSeed(options.seed, 2, 0)) {
+    detector_.setCalibration(scenario.camera.calibration);
     std::vector<int> pair = options.dual_pair;
     if (pair.empty()) {
       if (tag_map_.size() < 2) Fail(options.scenario_path + ": the dual-tag solver needs two tags");
@@ -325,6 +329,7 @@ class Experiment {
     if (tag_map.empty()) Fail(options.scenario_path + ": the world has no tags");
     params.family = tag_map.entries()[0].family;
     if (options.quad_decimate > 0.0) params.quad_decimate = options.quad_decimate;
+    params.refine_corners = options.refine_corners;
     return params;
   }
 

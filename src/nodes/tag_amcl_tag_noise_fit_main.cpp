@@ -73,6 +73,7 @@ void WriteRotationSeries(const std::string& dir, const std::string& output) {
   tag_amcl::AprilTagDetectorParams params;
   params.quad_decimate = 1.0;
   tag_amcl::AprilTagDetector detector(params);
+  detector.setCalibration(calibration);
   const tag_amcl::TagPoseEstimator estimator(calibration);
   std::ofstream csv(output);
   if (!csv) throw std::runtime_error("cannot write " + output);
@@ -165,6 +166,7 @@ int main(int argc, char** argv) {
     detector_params.quad_decimate = quad_decimate;
     detector_params.quad_sigma = quad_sigma;
     tag_amcl::AprilTagDetector detector(detector_params);
+    detector.setCalibration(scenario.camera.calibration);
     const tag_amcl::TagPoseEstimator estimator(scenario.camera.calibration);
     tag_amcl::Rng rng(seed);
 

@@ -19,6 +19,10 @@ TagLocalizerNodeParams LoadTagLocalizerNodeParams(ParamReader* r, std::vector<st
   r->get("decode_sharpening", &d.decode_sharpening);
   r->get("max_hamming", &d.max_hamming);
   r->get("min_decision_margin", &d.min_decision_margin);
+  r->get("refine_corners", &d.refine_corners);
+  r->get("refine_min_edge_px", &d.corner_refinement.min_edge_px);
+  r->get("refine_min_correlation", &d.corner_refinement.min_correlation);
+  r->get("refine_max_corner_shift", &d.corner_refinement.max_corner_shift_px);
 
   TagSolverParams& s = p.localizer.solver;
   r->get("max_range", &s.max_range);

@@ -1,5 +1,6 @@
 #include "tag_amcl/tags/apriltag_detector.h"
 
+#include <Eigen/Geometry>
 #include <apriltag/apriltag.h>
 #include <apriltag/tag16h5.h>
 #include <apriltag/tag25h9.h>
@@ -8,10 +9,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 #include <tuple>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/sim/tag_family.h"
 #include "tag_amcl/tags/tag_map.h"
 
 namespace tag_amcl {
@@ -42,6 +45,14 @@ const FamilyFactory* FindFactory(const std::string& name) {
 // (AprilRobotics/apriltag issue #121); ours at (u, v).
 constexpr double kApriltagPixelOffset = 0.5;
 
+// Where the quad's diagonals cross: the image of the tag's centre.
+Eigen::Vector2d DiagonalCrossing(const std::array<Eigen::Vector2d, 4>& c) {
+  const Eigen::Vector3d a = Eigen::Vector3d(c[0].x(), c[0].y(), 1).cross(Eigen::Vector3d(c[2].x(), c[2].y(), 1));
+  const Eigen::Vector3d b = Eigen::Vector3d(c[1].x(), c[1].y(), 1).cross(Eigen::Vector3d(c[3].x(), c[3].y(), 1));
+  const Eigen::Vector3d x = a.cross(b);
+  return Eigen::Vector2d(x.x() / x.z(), x.y() / x.z());
+}
+
 }  // namespace
 
 std::vector<std::string> ValidateAprilTagDetectorParams(const AprilTagDetectorParams& p) {
@@ -71,6 +82,9 @@ std::vector<std::string> ValidateAprilTagDetectorParams(const AprilTagDetectorPa
     errors.push_back(prefix + "min_decision_margin (" + FormatNumber(p.min_decision_margin) +
                      ") must be >= 0");
   }
+  if (p.refine_corners) {
+    for (const std::string& e : ValidateTagCornerRefinerParams(p.corner_refinement)) errors.push_back(prefix + e);
+  }
   return errors;
 }
 
@@ -81,6 +95,10 @@ struct AprilTagDetector::Impl {
   // destroyed after the detector (~Impl).
   apriltag_family_t* family = nullptr;
   apriltag_detector_t* detector = nullptr;
+  std::unique_ptr<TagCornerRefiner> refiner;  // when refine_corners
+  std::unique_ptr<TagFamily> patterns_of;     // the family's printed patterns
+  std::map<int, TagPattern> patterns;         // by id, drawn on first sight
+  std::unique_ptr<LensDistortion> lens;       // null: undistorted images
 
   ~Impl() {
     if (detector) apriltag_detector_destroy(detector);
@@ -110,6 +128,10 @@ AprilTagDetector::AprilTagDetector(const AprilTagDetectorParams& params) : impl_
   td->nthreads = params.nthreads;
   td->refine_edges = params.refine_edges;
   td->decode_sharpening = params.decode_sharpening;
+  if (params.refine_corners) {
+    impl_->refiner.reset(new TagCornerRefiner(params.corner_refinement));
+    impl_->patterns_of.reset(new TagFamily(params.family));
+  }
 }
 
 AprilTagDetector::~AprilTagDetector() = default;
@@ -117,6 +139,10 @@ AprilTagDetector::AprilTagDetector(AprilTagDetector&&) noexcept = default;
 AprilTagDetector& AprilTagDetector::operator=(AprilTagDetector&&) noexcept = default;
 
 const AprilTagDetectorParams& AprilTagDetector::params() const { return impl_->params; }
+
+void AprilTagDetector::setCalibration(const CameraCalibration& calibration) {
+  impl_->lens.reset(new LensDistortion(calibration));
+}
 
 std::vector<TagDetection> AprilTagDetector::detect(const cv::Mat& gray8) {
   if (!impl_) throw std::logic_error("AprilTagDetector::detect on a moved-from detector");
@@ -152,6 +178,15 @@ std::vector<TagDetection> AprilTagDetector::detect(const cv::Mat& gray8) {
       t.corners[c] = Eigen::Vector2d(d->p[c][0] - kApriltagPixelOffset, d->p[c][1] - kApriltagPixelOffset);
     }
     t.center = Eigen::Vector2d(d->c[0] - kApriltagPixelOffset, d->c[1] - kApriltagPixelOffset);
+    if (impl_->refiner) {
+      auto pattern = impl_->patterns.find(t.id);
+      if (pattern == impl_->patterns.end()) {
+        pattern = impl_->patterns.emplace(t.id, impl_->patterns_of->pattern(t.id)).first;
+      }
+      // The caller's pixels, never the blurred copy.
+      t.corners_refined = impl_->refiner->refine(gray8, pattern->second, impl_->lens.get(), &t.corners);
+      if (t.corners_refined) t.center = DiagonalCrossing(t.corners);
+    }
     out.push_back(t);
   }
   apriltag_detections_destroy(detections);

@@ -50,6 +50,7 @@ TagFrameLocalizer::TagFrameLocalizer(TagMap tag_map, const TagFrameLocalizerPara
 
 void TagFrameLocalizer::setCalibration(const CameraCalibration& calibration) {
   estimator_ = std::make_unique<TagPoseEstimator>(calibration);
+  for (auto& [family, detector] : detectors_) detector.setCalibration(calibration);
 }
 
 void TagFrameLocalizer::measure(TagRecord* record,

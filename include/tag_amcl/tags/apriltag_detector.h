@@ -20,6 +20,9 @@
 #include <string>
 #include <vector>
 
+#include "tag_amcl/camera/camera_calibration.h"
+#include "tag_amcl/tags/tag_corner_refiner.h"
+
 namespace tag_amcl {
 
 struct AprilTagDetectorParams {
@@ -54,6 +57,11 @@ struct AprilTagDetectorParams {
   int max_hamming = 0;
   // Detections whose decision_margin is below this are dropped (>= 0).
   double min_decision_margin = 20.0;
+  // After decoding, align each tag's known pattern to the image for
+  // sub-pixel corners (tag_corner_refiner.h); a refused alignment keeps
+  // libapriltag's corners (TagDetection::corners_refined says which).
+  bool refine_corners = true;
+  TagCornerRefinerParams corner_refinement;
 };
 
 // Messages naming the field, the value and the rule; empty when valid.
@@ -68,6 +76,8 @@ struct TagDetection {
   // (u, v) at integer (u, v)); libapriltag's corner order (see above).
   std::array<Eigen::Vector2d, 4> corners;
   Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  // The corners were refined by the pattern alignment (refine_corners).
+  bool corners_refined = false;
 };
 
 class AprilTagDetector {
@@ -88,6 +98,12 @@ class AprilTagDetector {
   std::vector<TagDetection> detect(const cv::Mat& gray8);
 
   const AprilTagDetectorParams& params() const;
+
+  // The lens of the camera whose images detect() gets, for the corner
+  // refinement (which aligns the pattern in undistorted coordinates).
+  // Without one, images are taken as undistorted (rectified). Throws
+  // std::invalid_argument for an invalid calibration.
+  void setCalibration(const CameraCalibration& calibration);
 
  private:
   struct Impl;

@@ -67,6 +67,10 @@ TEST(AprilTagDetectorTest, UpstreamPhotosMatchTheirReferenceCorners) {
   params.max_hamming = 2;
   params.min_decision_margin = 0.0;
   params.nthreads = 2;
+  // The references are libapriltag's corners: compare libapriltag's (the
+  // pattern alignment moves them by up to 1.3 px on these small JPEG tags;
+  // its accuracy is tested against rendered truth, tag_corner_refiner_test).
+  params.refine_corners = false;
   AprilTagDetector detector(params);
   for (const char* stem : {"33369213973_9d9bb4cc96_c", "34085369442_304b6bafd9_c", "34139872896_defdb2f8d9_c"}) {
     const std::string base = testing::SharedDataFile(std::string("apriltag/apriltag_upstream/") + stem);
@@ -117,6 +121,7 @@ TEST(AprilTagDetectorTest, RenderedCornersInOpenCvConventionAndOrder) {
   params.quad_decimate = 1.0;
   params.quad_sigma = 0.0;  // undecimated, libapriltag refines on the blurred pixels
   AprilTagDetector detector(params);
+  detector.setCalibration(scene.calibration());
   const std::vector<TagDetection> detections = detector.detect(image);
   ASSERT_EQ(detections.size(), 2u);
   EXPECT_EQ(detections[0].id, 3);  // sorted by id

@@ -104,6 +104,7 @@ TEST(TagPoseEstimatorTest, RecoversRenderedTagPoseAtTwoMetres) {
                                    testing::Tag(5, Pose3{0.3, -0.4, 0.3, 0.0, 0.0, -0.3})});
   const Pose2 base(2.3 - 0.1, 0.0, M_PI);  // the camera 2 m from the tags
   AprilTagDetector detector{AprilTagDetectorParams{}};
+  detector.setCalibration(scene.calibration());
   const TagPoseEstimator estimator(scene.calibration());
   for (uint64_t seed : {1, 2, 3}) {
     const std::vector<TagDetection> detections = detector.detect(scene.render(base, seed));
@@ -130,6 +131,7 @@ TEST(TagPoseEstimatorTest, UndistortionMatters) {
   testing::RenderedTagScene scene({testing::Tag(1, Pose3{0.0, 1.0, 0.95, 0.0, 0.0, 0.0})});
   const Pose2 base(2.0 + 0.1, 0.0, M_PI);  // the camera 2 m from the wall
   AprilTagDetector detector{AprilTagDetectorParams{}};
+  detector.setCalibration(scene.calibration());
   const std::vector<TagDetection> detections = detector.detect(scene.render(base, 1));
   ASSERT_EQ(detections.size(), 1u);
   const Eigen::Isometry3d truth = scene.tagInCamera(0, base);
@@ -225,6 +227,7 @@ TEST(ObserveTagInBaseTest, RenderedTagSeenObliquely) {
   testing::RenderedTagScene scene({testing::Tag(8, Pose3{0.5, -0.4, 0.5, 0.0, 0.0, -25 * kDeg})});
   const Pose2 base(2.6, 0.3, M_PI + 0.15);
   AprilTagDetector detector{AprilTagDetectorParams{}};
+  detector.setCalibration(scene.calibration());
   const auto detections = detector.detect(scene.render(base, 4));
   ASSERT_EQ(detections.size(), 1u);
   Eigen::Isometry3d tag_in_camera;
