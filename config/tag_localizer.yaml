@@ -35,8 +35,8 @@ max_reprojection_error: 2.0  # px RMS, worse tags are not trusted
 # Position noise of one tag in base_link (docs/tags.md, "Noise model"):
 # sigma = (base + per_m r + per_m2 r^2) (1 + incidence_gain (1 - cos incidence)).
 # Fitted for a C920 at 1280x720 with 0.16 m tags; refit for another camera.
-position_sigma_base: 0.0001
+position_sigma_base: 0.00005
 position_sigma_per_m: 0.0
-position_sigma_per_m2: 0.0028
-position_sigma_incidence_gain: -0.95
+position_sigma_per_m2: 0.0019
+position_sigma_incidence_gain: 0.5
 publish_markers: true

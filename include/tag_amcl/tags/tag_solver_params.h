@@ -14,20 +14,21 @@ struct TagSolverParams {
   //           * (1 + position_sigma_incidence_gain (1 - cos theta)).
   // Fitted (docs/tags.md, "Noise model") to the error along the line of
   // sight of 1257 tag views on rendered C920 frames (0.16 m tags, 1-5 m,
-  // 0-60 deg, the shipped detector settings quad_decimate 1.5, quad_sigma
-  // 0.8): 0.010 mm + 0 r + 0.725 mm r^2, gain -0.95; the rendered error is
-  // 3.8x below the real rotation series' (same apparent tag size), so the
-  // constants here are the rendered ones times 3.8
+  // 0-60 deg, the shipped detector settings: quad_decimate 1.5, quad_sigma
+  // 0.8, corners refined by the pattern alignment): 0.010 mm + 0 r +
+  // 0.408 mm r^2, gain 0.51; the rendered error is 4.5x below the real
+  // rotation series' (same apparent tag size), so the constants here are the
+  // rendered ones times 4.5, rounded
   // (tools/fit_tag_noise.py samples.csv --rotation-series rotation.csv):
-  // 2.9 mm at 1 m, 25 mm at 3 m, 70 mm at 5 m head-on, about half that at
+  // 2 mm at 1 m, 17 mm at 3 m, 48 mm at 5 m head-on, a quarter more at
   // 60 deg. Depth error of a 4-corner pose grows as r^2 (apparent size ~
-  // 1/r, depth ~ r); an oblique tag is better placed (the perspective of
-  // its near and far edges fixes its depth). The error across the line of
-  // sight is 50x smaller: isotropic is conservative there.
-  double position_sigma_base = 0.0001;       // m (fit at its 0.01 mm bound; > 0 keeps weights finite)
+  // 1/r, depth ~ r), and with the incidence (the tag's image narrows). The
+  // error across the line of sight is ~50x smaller: isotropic is
+  // conservative there.
+  double position_sigma_base = 0.00005;      // m (fit at its 0.01 mm bound; > 0 keeps weights finite)
   double position_sigma_per_m = 0.0;         // m per m of range (fit: 0)
-  double position_sigma_per_m2 = 0.0028;     // m per m^2 of range
-  double position_sigma_incidence_gain = -0.95;  // > -1 (sigma stays positive at 90 deg)
+  double position_sigma_per_m2 = 0.0019;     // m per m^2 of range
+  double position_sigma_incidence_gain = 0.5;  // > -1 (sigma stays positive at 90 deg)
   // Noise of the measured normal yaw of one tag (single-tag solver only), rad.
   double normal_yaw_sigma = 0.035;       // ~2 deg
   // Tags farther than this from base_link are not used, m.

@@ -38,10 +38,10 @@ TEST(DualTagSolverTest, PaperGeometryByHand) {
   ASSERT_TRUE(s.ok) << s.why_not;
   EXPECT_POSE_NEAR(s.base_in_map, Pose2(1.0, 1.0, M_PI / 2), 1e-12, 1e-12);
   // Covariance by hand: both tags at range r = sqrt(3^2 + 0.3^2) = 3.01496 m
-  // seen head-on, so the default noise model gives sigma = 0.0001 + 0.0028 r^2
-  // = 0.025552 m. Only the components perpendicular to the 0.6 m baseline
+  // seen head-on, so the default noise model gives sigma = 0.00005 + 0.0019 r^2
+  // = 0.017321 m. Only the components perpendicular to the 0.6 m baseline
   // turn it: var(yaw) = 2 sigma^2 / 0.6^2.
-  const double sigma = 0.0001 + 0.0028 * (3.0 * 3.0 + 0.3 * 0.3);
+  const double sigma = 0.00005 + 0.0019 * (3.0 * 3.0 + 0.3 * 0.3);
   EXPECT_NEAR(s.covariance(2, 2), 2 * sigma * sigma / 0.36, 1e-9);
 }
 
