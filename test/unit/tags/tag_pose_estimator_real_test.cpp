@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -28,6 +30,10 @@ const double kDeg = M_PI / 180.0;
 
 struct SeriesImage {
   int angle_deg = 0;
+  TagDetection detection;
+  // |K^-1 h1| / |K^-1 h2| of the homography from the tag square to its
+  // corners: 1 when the corners are a square's image under K.
+  double column_ratio = 0.0;
   Eigen::Isometry3d tag_in_camera = Eigen::Isometry3d::Identity();
   double reprojection_px = 0.0;
   double incidence = 0.0;
@@ -65,34 +71,33 @@ class RotationSeriesTest : public ::testing::Test {
   std::vector<std::string> files_;
 };
 
-TEST_F(RotationSeriesTest, CentreFixedAndYawChangeMatchesFileNames) {
-  AprilTagDetectorParams params;
-  params.quad_decimate = 1.0;  // a 0.065 m tag at this range: full resolution
-  AprilTagDetector detector(params);
-  const TagPoseEstimator estimator(calibration_);
+// What one calibration makes of the series.
+struct SeriesResult {
+  double max_centre_offset = 0.0;  // m, from the mean centre
+  double max_pair_error = 0.0;     // rad, yaw change vs file-name difference over all pairs
+  double slope = 0.0;              // least squares, estimated against file-name yaw
+  double max_reprojection = 0.0;   // px
+};
 
-  std::vector<SeriesImage> images;
-  for (const std::string& file : files_) {
-    const std::string path = dir_ + file;
-    const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    ASSERT_FALSE(gray.empty()) << path;
-    const std::vector<TagDetection> detections = detector.detect(gray);
-    ASSERT_EQ(detections.size(), 1u) << path;
-    SeriesImage s;
-    const std::string stem = file.substr(file.rfind('_') + 1);
-    s.angle_deg = std::stoi(stem.substr(0, stem.find('.')));
+SeriesResult Evaluate(std::vector<SeriesImage> images, const CameraCalibration& calibration, double tag_size,
+                      bool print) {
+  const TagPoseEstimator estimator(calibration);
+  Eigen::Matrix3d K_inv = calibration.K.inverse();
+  SeriesResult result;
+  for (SeriesImage& s : images) {
     std::string why;
-    ASSERT_TRUE(estimator.estimate(detections[0], tag_size_, &s.tag_in_camera, &s.reprojection_px, &why))
-        << path << ": " << why;
-    s.incidence = ObserveTagInBase(detections[0], s.tag_in_camera, Eigen::Isometry3d::Identity()).incidence;
-    s.decision_margin = detections[0].decision_margin;
-    images.push_back(s);
+    EXPECT_TRUE(estimator.estimate(s.detection, tag_size, &s.tag_in_camera, &s.reprojection_px, &why)) << why;
+    s.incidence = ObserveTagInBase(s.detection, s.tag_in_camera, Eigen::Isometry3d::Identity()).incidence;
+    result.max_reprojection = std::max(result.max_reprojection, s.reprojection_px);
+    std::vector<cv::Point2d> square = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}}, corners;
+    for (const Eigen::Vector2d& c : s.detection.corners) corners.emplace_back(c.x(), c.y());
+    Eigen::Matrix3d h;
+    cv::cv2eigen(cv::Mat(cv::findHomography(square, corners, 0)), h);
+    const Eigen::Matrix3d m = K_inv * h;
+    s.column_ratio = m.col(0).norm() / m.col(1).norm();
   }
-  std::sort(images.begin(), images.end(),
-            [](const SeriesImage& a, const SeriesImage& b) { return a.angle_deg < b.angle_deg; });
   const SeriesImage& reference = *std::find_if(images.begin(), images.end(),
                                                [](const SeriesImage& s) { return s.angle_deg == 0; });
-
   // Axis of the turn in the camera frame: mean axis of the relative
   // rotations R_i R_0^T, each oriented so that a positive file-name angle
   // turns positively (the files do not say which way is positive).
@@ -103,56 +108,122 @@ TEST_F(RotationSeriesTest, CentreFixedAndYawChangeMatchesFileNames) {
     axis += (s.angle_deg > 0 ? 1.0 : -1.0) * rel.angle() * rel.axis();
   }
   axis.normalize();
-
   Eigen::Vector3d mean_centre = Eigen::Vector3d::Zero();
   for (const SeriesImage& s : images) mean_centre += s.tag_in_camera.translation() / images.size();
 
-  std::printf("rotation series: turn axis in the camera frame (%.4f %.4f %.4f)\n", axis.x(), axis.y(), axis.z());
-  std::printf("| angle (deg) | centre x (mm) | y (mm) | z (mm) | off mean (mm) | yaw (deg) | yaw error (deg) | incidence (deg) | reproj. (px) | margin |\n");
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  double max_centre_offset = 0.0;
+  if (print) {
+    std::printf("turn axis in the camera frame (%.4f %.4f %.4f)\n", axis.x(), axis.y(), axis.z());
+    std::printf("| angle (deg) | centre x (mm) | y (mm) | z (mm) | off mean (mm) | yaw (deg) | yaw error (deg) | "
+                "incidence (deg) | reproj. (px) | |h1|/|h2| | margin |\n");
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  }
   std::vector<double> yaw_error(images.size());
   for (size_t i = 0; i < images.size(); ++i) {
     const SeriesImage& s = images[i];
     const Eigen::Vector3d c = s.tag_in_camera.translation();
     const double offset = (c - mean_centre).norm();
-    max_centre_offset = std::max(max_centre_offset, offset);
+    result.max_centre_offset = std::max(result.max_centre_offset, offset);
     const double yaw = TwistAngle(s.tag_in_camera.linear() * reference.tag_in_camera.linear().transpose(), axis);
     yaw_error[i] = yaw - s.angle_deg * kDeg;
-    std::printf("| %d | %.1f | %.1f | %.1f | %.1f | %.2f | %+.2f | %.1f | %.2f | %.0f |\n", s.angle_deg,
-                c.x() * 1e3, c.y() * 1e3, c.z() * 1e3, offset * 1e3, yaw / kDeg, yaw_error[i] / kDeg,
-                s.incidence / kDeg, s.reprojection_px, s.decision_margin);
-  }
-  // Yaw change between any two images against their angle difference.
-  double max_pair_error = 0.0;
-  for (size_t i = 0; i < images.size(); ++i) {
-    for (size_t j = i + 1; j < images.size(); ++j) {
-      max_pair_error = std::max(max_pair_error, std::abs(yaw_error[j] - yaw_error[i]));
+    if (print) {
+      std::printf("| %d | %.1f | %.1f | %.1f | %.1f | %.2f | %+.2f | %.1f | %.2f | %.4f | %.0f |\n", s.angle_deg,
+                  c.x() * 1e3, c.y() * 1e3, c.z() * 1e3, offset * 1e3, yaw / kDeg, yaw_error[i] / kDeg,
+                  s.incidence / kDeg, s.reprojection_px, s.column_ratio, s.detection.decision_margin);
     }
   }
-  // Least-squares slope of the estimated yaw against the file-name angle.
+  for (size_t i = 0; i < images.size(); ++i) {
+    for (size_t j = i + 1; j < images.size(); ++j) {
+      result.max_pair_error = std::max(result.max_pair_error, std::abs(yaw_error[j] - yaw_error[i]));
+    }
+  }
   double sxy = 0.0, sxx = 0.0;
   for (size_t i = 0; i < images.size(); ++i) {
     const double x = images[i].angle_deg * kDeg;
     sxy += x * (x + yaw_error[i]);
     sxx += x * x;
   }
-  const double slope = sxy / sxx;
+  result.slope = sxy / sxx;
+  return result;
+}
+
+TEST_F(RotationSeriesTest, CentreFixedAndYawChangeMatchesFileNames) {
+  AprilTagDetectorParams params;
+  params.quad_decimate = 1.0;  // a 0.065 m tag at this range: full resolution
+  AprilTagDetector detector(params);
+  std::vector<SeriesImage> images;
+  for (const std::string& file : files_) {
+    const std::string path = dir_ + file;
+    const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(gray.empty()) << path;
+    const std::vector<TagDetection> detections = detector.detect(gray);
+    ASSERT_EQ(detections.size(), 1u) << path;
+    EXPECT_TRUE(detections[0].corners_refined) << path;
+    SeriesImage s;
+    const std::string stem = file.substr(file.rfind('_') + 1);
+    s.angle_deg = std::stoi(stem.substr(0, stem.find('.')));
+    s.detection = detections[0];
+    images.push_back(s);
+  }
+  std::sort(images.begin(), images.end(),
+            [](const SeriesImage& a, const SeriesImage& b) { return a.angle_deg < b.angle_deg; });
+
+  std::printf("rotation series, the given K:\n");
+  const SeriesResult given = Evaluate(images, calibration_, tag_size_, true);
   std::printf("max centre distance from the mean: %.2f mm; max |yaw change error| over all %zu pairs: %.2f deg; "
               "slope of estimated against file-name yaw %.4f\n",
-              max_centre_offset * 1e3, images.size() * (images.size() - 1) / 2, max_pair_error / kDeg, slope);
+              given.max_centre_offset * 1e3, images.size() * (images.size() - 1) / 2, given.max_pair_error / kDeg,
+              given.slope);
   // The goal, met: the centre is one point within 1 cm.
-  EXPECT_LT(max_centre_offset, 0.01);
-  // The goal of 1 deg on every yaw change is NOT met on these images
-  // (6.4 deg measured, see docs/tags.md): near the frontal view a 4-corner
-  // pose's yaw rests on the perspective difference of the two vertical edges
-  // (~0.6 px per degree for this 100 px tag at 0.2 m), while the corners are
-  // ~1 px from any square's image under the given K (reprojection error
-  // 0.8-1.0 px at -10..10 deg, against 0.3 px at 70 deg: the rectification is
-  // imperfect, see the curved grid lines of the images). The bounds below are
-  // what the estimator achieves, to catch regressions.
-  EXPECT_LT(max_pair_error, 7.0 * kDeg);
-  EXPECT_NEAR(slope, 1.0, 0.03);
+  EXPECT_LT(given.max_centre_offset, 0.01);
+  // The goal of 1 deg on every yaw change is NOT met under the given
+  // K (6.6 deg, docs/tags.md). The corners are not the limit (refined by the
+  // pattern alignment they move by 0.1-0.2 px and change it by tenths of a
+  // degree): under the given K no square fits them, |K^-1 h1| / |K^-1 h2|
+  // is 1.02-1.04 in every image instead of 1 (the images are ~3 % wider
+  // than K says, or the print is not square), and a four-corner pose
+  // explains that by tilting the tag, which near the frontal view trades
+  // against its yaw. The bounds are what the estimator achieves, to catch
+  // regressions.
+  EXPECT_LT(given.max_pair_error, 7.0 * kDeg);
+  EXPECT_NEAR(given.slope, 1.0, 0.03);
+
+  // The same views with K calibrated from them (Zhang: only that the tag is
+  // a 0.065 m square in every view, never the file-name angles; no
+  // distortion, the images are rectified). Views turning about one axis
+  // constrain K poorly, so this is a diagnosis, not a calibration to ship.
+  std::vector<std::vector<cv::Point3f>> object(images.size());
+  std::vector<std::vector<cv::Point2f>> pixels(images.size());
+  const float h = static_cast<float>(tag_size_ / 2.0);
+  for (size_t i = 0; i < images.size(); ++i) {
+    object[i] = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
+    for (const Eigen::Vector2d& c : images[i].detection.corners) {
+      pixels[i].emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
+    }
+  }
+  cv::Mat K;
+  cv::eigen2cv(calibration_.K, K);
+  cv::Mat D = cv::Mat::zeros(5, 1, CV_64F);
+  std::vector<cv::Mat> rvecs, tvecs;
+  const double rms = cv::calibrateCamera(
+      object, pixels, cv::Size(calibration_.width, calibration_.height), K, D, rvecs, tvecs,
+      cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K1 | cv::CALIB_FIX_K2 |
+          cv::CALIB_FIX_K3);
+  CameraCalibration calibrated = calibration_;
+  cv::cv2eigen(K, calibrated.K);
+  std::printf("rotation series, K calibrated from its own corners: fx %.2f fy %.2f cx %.2f cy %.2f "
+              "(given %.2f %.2f %.2f %.2f), RMS %.3f px:\n",
+              calibrated.K(0, 0), calibrated.K(1, 1), calibrated.K(0, 2), calibrated.K(1, 2), calibration_.K(0, 0),
+              calibration_.K(1, 1), calibration_.K(0, 2), calibration_.K(1, 2), rms);
+  const SeriesResult self = Evaluate(images, calibrated, tag_size_, true);
+  std::printf("max centre distance from the mean: %.2f mm; max |yaw change error| over all pairs: %.2f deg; "
+              "slope %.4f; worst reprojection %.2f px (given K: %.2f px)\n",
+              self.max_centre_offset * 1e3, self.max_pair_error / kDeg, self.slope, self.max_reprojection,
+              given.max_reprojection);
+  // A K the corners agree with explains most of the yaw error: what is left
+  // (about 2 deg) is within what the stand's hand-set angles and this
+  // poorly constrained K can tell apart.
+  EXPECT_LT(self.max_reprojection, 0.5 * given.max_reprojection);
+  EXPECT_LT(self.max_pair_error, 0.5 * given.max_pair_error);
 }
 
 }  // namespace
