@@ -2,10 +2,6 @@
 
 #include <Eigen/Geometry>
 #include <apriltag/apriltag.h>
-#include <apriltag/tag16h5.h>
-#include <apriltag/tag25h9.h>
-#include <apriltag/tag36h11.h>
-#include <apriltag/tagStandard41h12.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,32 +10,12 @@
 #include <tuple>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 #include "tag_amcl/sim/tag_family.h"
 #include "tag_amcl/tags/tag_map.h"
 
 namespace tag_amcl {
 namespace {
-
-struct FamilyFactory {
-  const char* name;
-  apriltag_family_t* (*create)();
-  void (*destroy)(apriltag_family_t*);
-};
-
-// Every family of KnownTagFamilies() (tag_map.h) needs a row here.
-const FamilyFactory kFactories[] = {
-    {"tag36h11", tag36h11_create, tag36h11_destroy},
-    {"tag25h9", tag25h9_create, tag25h9_destroy},
-    {"tag16h5", tag16h5_create, tag16h5_destroy},
-    {"tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy},
-};
-
-const FamilyFactory* FindFactory(const std::string& name) {
-  for (const FamilyFactory& f : kFactories) {
-    if (name == f.name) return &f;
-  }
-  return nullptr;
-}
 
 // libapriltag's coordinates put the centre of pixel (u, v) at (u + 0.5, v + 0.5)
 // (AprilRobotics/apriltag issue #121); ours at (u, v).
@@ -58,7 +34,7 @@ Eigen::Vector2d DiagonalCrossing(const std::array<Eigen::Vector2d, 4>& c) {
 std::vector<std::string> ValidateAprilTagDetectorParams(const AprilTagDetectorParams& p) {
   std::vector<std::string> errors;
   const std::string prefix = "detector.";
-  if (!IsKnownTagFamily(p.family) || FindFactory(p.family) == nullptr) {
+  if (!IsKnownTagFamily(p.family) || !TagFamily::IsKnown(p.family)) {
     std::string known;
     for (const std::string& f : KnownTagFamilies()) known += (known.empty() ? "" : ", ") + f;
     errors.push_back(prefix + "family ('" + p.family + "') must be one of " + known);
@@ -90,48 +66,39 @@ std::vector<std::string> ValidateAprilTagDetectorParams(const AprilTagDetectorPa
 
 struct AprilTagDetector::Impl {
   AprilTagDetectorParams params;
-  const FamilyFactory* factory = nullptr;
-  // The detector borrows the family: the family must outlive it, so it is
-  // destroyed after the detector (~Impl).
-  apriltag_family_t* family = nullptr;
+  // The detector borrows the family, which must outlive it: ~Impl destroys
+  // the detector before the members go.
+  std::unique_ptr<TagFamily> family;
   apriltag_detector_t* detector = nullptr;
   std::unique_ptr<TagCornerRefiner> refiner;  // when refine_corners
-  std::unique_ptr<TagFamily> patterns_of;     // the family's printed patterns
   std::map<int, TagPattern> patterns;         // by id, drawn on first sight
   std::unique_ptr<LensDistortion> lens;       // null: undistorted images
 
   ~Impl() {
     if (detector) apriltag_detector_destroy(detector);
-    if (family) factory->destroy(family);
   }
 };
 
 AprilTagDetector::AprilTagDetector(const AprilTagDetectorParams& params) : impl_(new Impl) {
-  const std::vector<std::string> errors = ValidateAprilTagDetectorParams(params);
-  if (!errors.empty()) {
-    std::string message = "AprilTagDetector:";
-    for (const std::string& e : errors) message += " " + e + ";";
-    message.pop_back();
-    throw std::invalid_argument(message);
-  }
+  ThrowIfInvalid("AprilTagDetector", ValidateAprilTagDetectorParams(params));
   impl_->params = params;
-  impl_->factory = FindFactory(params.family);
-  impl_->family = impl_->factory->create();
+  impl_->family.reset(new TagFamily(params.family));
   impl_->detector = apriltag_detector_create();
-  if (!impl_->family || !impl_->detector) throw std::runtime_error("AprilTagDetector: libapriltag allocation failed");
+  if (!impl_->family->raw() || !impl_->detector) {
+    throw std::runtime_error("AprilTagDetector: libapriltag allocation failed");
+  }
   // Decoding tables are built for max_hamming corrected bits only: fewer
-  // bits, less memory and fewer false positives.
-  apriltag_detector_add_family_bits(impl_->detector, impl_->family, params.max_hamming);
+  // bits, less memory and fewer false positives. (libapriltag takes the
+  // family non-const but only reads it.)
+  apriltag_detector_add_family_bits(impl_->detector, const_cast<apriltag_family_t*>(impl_->family->raw()),
+                                    params.max_hamming);
   apriltag_detector_t* td = impl_->detector;
   td->quad_decimate = static_cast<float>(params.quad_decimate);
   td->quad_sigma = static_cast<float>(params.quad_sigma);
   td->nthreads = params.nthreads;
   td->refine_edges = params.refine_edges;
   td->decode_sharpening = params.decode_sharpening;
-  if (params.refine_corners) {
-    impl_->refiner.reset(new TagCornerRefiner(params.corner_refinement));
-    impl_->patterns_of.reset(new TagFamily(params.family));
-  }
+  if (params.refine_corners) impl_->refiner.reset(new TagCornerRefiner(params.corner_refinement));
 }
 
 AprilTagDetector::~AprilTagDetector() = default;
@@ -181,7 +148,7 @@ std::vector<TagDetection> AprilTagDetector::detect(const cv::Mat& gray8) {
     if (impl_->refiner) {
       auto pattern = impl_->patterns.find(t.id);
       if (pattern == impl_->patterns.end()) {
-        pattern = impl_->patterns.emplace(t.id, impl_->patterns_of->pattern(t.id)).first;
+        pattern = impl_->patterns.emplace(t.id, impl_->family->pattern(t.id)).first;
       }
       // The caller's pixels, never the blurred copy.
       t.corners_refined = impl_->refiner->refine(gray8, pattern->second, impl_->lens.get(), &t.corners);

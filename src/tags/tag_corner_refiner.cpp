@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 
@@ -58,13 +59,7 @@ struct TagCornerRefiner::Template {
 };
 
 TagCornerRefiner::TagCornerRefiner(const TagCornerRefinerParams& params) : params_(params) {
-  const std::vector<std::string> errors = ValidateTagCornerRefinerParams(params);
-  if (!errors.empty()) {
-    std::string message = "TagCornerRefiner:";
-    for (const std::string& e : errors) message += " " + e + ";";
-    message.pop_back();
-    throw std::invalid_argument(message);
-  }
+  ThrowIfInvalid("TagCornerRefiner", ValidateTagCornerRefinerParams(params));
 }
 
 TagCornerRefiner::~TagCornerRefiner() = default;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 #include "tag_amcl/tags/multi_tag_solver.h"
 
 namespace tag_amcl {
@@ -23,21 +24,10 @@ std::vector<std::string> ValidateTagFrameLocalizerParams(const TagFrameLocalizer
   return errors;
 }
 
-namespace {
-
-void ThrowIfInvalid(const std::vector<std::string>& errors) {
-  if (errors.empty()) return;
-  std::string all;
-  for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-  throw std::invalid_argument(all);
-}
-
-}  // namespace
-
 TagFrameLocalizer::TagFrameLocalizer(TagMap tag_map, const TagFrameLocalizerParams& params,
                                      const CameraCalibration& calibration)
     : tag_map_(std::move(tag_map)), params_(params) {
-  ThrowIfInvalid(ValidateTagFrameLocalizerParams(params_));
+  ThrowIfInvalid("", ValidateTagFrameLocalizerParams(params_));
   if (tag_map_.empty()) throw std::invalid_argument("the tag map has no tags");
   for (const TagMapEntry& entry : tag_map_.entries()) {
     if (detectors_.count(entry.family)) continue;

@@ -1,0 +1,20 @@
+#pragma once
+// Turning a parameter validation's messages into one exception, the way
+// every constructor that takes validated parameters refuses them.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tag_amcl {
+
+// Throws std::invalid_argument("<what>: <e1>; <e2>; ...") (no prefix when
+// `what` is empty) unless `errors` is empty.
+inline void ThrowIfInvalid(const std::string& what, const std::vector<std::string>& errors) {
+  if (errors.empty()) return;
+  std::string all = what.empty() ? "" : what + ": ";
+  for (size_t k = 0; k < errors.size(); ++k) all += (k ? "; " : "") + errors[k];
+  throw std::invalid_argument(all);
+}
+
+}  // namespace tag_amcl
