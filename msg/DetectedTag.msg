@@ -11,6 +11,9 @@ float32 decision_margin
 # tag as printed). The centre of pixel (u, v) is at integer (u, v), as in
 # OpenCV and image_geometry.
 float64[8] corners
+# The corners were refined by aligning the tag's pattern to the image
+# (~refine_corners); false: libapriltag's (refinement off or refused).
+bool corners_refined
 # Tag pose (frame: origin at the tag centre, x right, y up, z out of the
 # printed face) in the camera's optical frame and in the base frame.
 geometry_msgs/Pose pose_in_camera

@@ -62,6 +62,7 @@ tag_amcl::TagDetectionArray ToTagDetectionArray(const TagFrameResult& result,
       d.corners[2 * k] = r.detection.corners[k].x();
       d.corners[2 * k + 1] = r.detection.corners[k].y();
     }
+    d.corners_refined = r.detection.corners_refined;
     if (r.measured) {
       d.pose_in_camera = ToPoseMsg(r.tag_in_camera);
       d.pose_in_base = ToPoseMsg(r.tag_in_base);

@@ -110,6 +110,18 @@ class TagSeedingTest(unittest.TestCase):
         self.assertLessEqual(xy_error, MAX_XY_ERROR)
         self.assertLessEqual(yaw_error, MAX_YAW_ERROR)
 
+    def test_25_corners_refined_in_the_node(self):
+        # The node's detector refines the corners of tags large enough in the
+        # image (refine_corners, on in config/tag_localizer.yaml).
+        tags = [d for f in self.detections.since(0) for d in f.detections if d.known and d.range > 0.0]
+        self.assertTrue(tags, "no known tag was measured")
+        refined = sum(1 for d in tags if d.corners_refined)
+        near = [d for d in tags if d.range < 3.0]
+        rospy.loginfo("corners refined for %d of %d measured tag views (%d of %d within 3 m)", refined, len(tags),
+                      sum(1 for d in near if d.corners_refined), len(near))
+        self.assertTrue(near, "no tag seen within 3 m")
+        self.assertTrue(all(d.corners_refined for d in near), "a tag within 3 m kept libapriltag's corners")
+
     def test_30_wrong_map_entry_rejected(self):
         frames = self.wrong.since(0)
         sightings = [d for f in frames for d in f.detections if d.id == 1 and d.known]
