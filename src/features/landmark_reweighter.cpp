@@ -69,17 +69,36 @@ void LandmarkReweighter::setOmniCamera(const OmniCameraCalibration& calibration,
   if (!omnicam_in_base.isFinite()) throw std::invalid_argument("omnicamera mount is not finite");
   edge_detector_ = std::make_unique<VerticalEdgeDetector>(params_.extractor.edges, OmniCameraModel(calibration),
                                                           omnicam_in_base);
-  frame_edges_done_ = false;
+  has_frame_ = false;
+  frame_edges_.clear();
 }
 
-void LandmarkReweighter::setOmniFrame(const cv::Mat& image, double stamp, const Pose2* odom_at_stamp) {
-  if (!edge_detector_ || !params_.use_omnicam || image.empty()) return;
-  image.copyTo(frame_);  // reuses the buffer after the first frame
+bool LandmarkReweighter::detectEdges(const cv::Mat& image, std::vector<VerticalEdgeBearing>* edges) {
+  edges->clear();
+  if (!edge_detector_ || !params_.use_omnicam || image.empty()) return false;
+  const Clock::time_point start = Clock::now();
+  edge_detector_->detect(image, edges);
+  stats_.frame_ms = MillisecondsSince(start);
+  stats_.frame_ms_total += stats_.frame_ms;
+  ++stats_.frames_detected;
+  return true;
+}
+
+void LandmarkReweighter::setOmniEdges(const std::vector<VerticalEdgeBearing>& edges, double stamp,
+                                      const Pose2* odom_at_stamp) {
+  if (!edge_detector_ || !params_.use_omnicam) return;
+  if (&edges != &frame_edges_) frame_edges_ = edges;
   frame_stamp_ = stamp;
   has_frame_ = true;
   frame_has_odom_ = odom_at_stamp != nullptr;
   if (odom_at_stamp) frame_odom_ = *odom_at_stamp;
-  frame_edges_done_ = false;
+}
+
+void LandmarkReweighter::setOmniFrame(const cv::Mat& image, double stamp, const Pose2* odom_at_stamp) {
+  if (!edge_detector_ || !params_.use_omnicam || image.empty()) return;
+  detectEdges(image, &detected_edges_);  // a throw keeps the previous frame
+  frame_edges_.swap(detected_edges_);
+  setOmniEdges(frame_edges_, stamp, odom_at_stamp);
 }
 
 void LandmarkReweighter::observe(const ReweightContext& context) {
@@ -106,10 +125,6 @@ void LandmarkReweighter::observe(const ReweightContext& context) {
   const bool frame_fresh = edge_detector_ && params_.use_omnicam && has_frame_ &&
                            std::fabs(context.stamp - frame_stamp_) <= params_.max_frame_age;
   if (frame_fresh && context.scan) {
-    if (!frame_edges_done_) {
-      edge_detector_->detect(frame_, &frame_edges_);
-      frame_edges_done_ = true;
-    }
     // The frame's bearings in base_link at the scan's time: camera position
     // and bearing axes of the frame's time moved by the odometry between.
     Pose2 frame_in_scan;  // base at the frame's time, in base at the scan's time

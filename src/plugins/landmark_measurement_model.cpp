@@ -4,8 +4,9 @@
 // tag_amcl_node. All the work is in the core's LandmarkReweighter
 // (features/landmark_reweighter.h); this shell reads ~<name>/ parameters,
 // builds or loads the feature map, takes omnicamera frames from
-// `omnicam/image_raw` and the odometry at their stamps from tf, and
-// publishes what each update did on ~<name>/status. Parameters:
+// `omnicam/image_raw` (their vertical edges are detected as each frame
+// arrives, so an update only reads the bearings) and the odometry at their
+// stamps from tf, and publishes what each update did on ~<name>/status. Parameters:
 // include/tag_amcl/ros/landmark_plugin_params.h, docs/features.md.
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticStatus.h>
@@ -18,11 +19,13 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <deque>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "tag_amcl/features/feature_map_builder.h"
 #include "tag_amcl/features/feature_map_io.h"
@@ -181,7 +184,25 @@ class LandmarkMeasurementModel : public MeasurementModel {
                         name_.c_str(), msg->width, msg->height, c.width, c.height);
       return;
     }
-    frames_.push_back(msg);
+    // The edges now, once per frame: the update then only reads them.
+    cv_bridge::CvImageConstPtr image;
+    try {
+      image = cv_bridge::toCvShare(msg, "mono8");
+    } catch (const cv_bridge::Exception& e) {
+      ROS_WARN_THROTTLE(5.0, "tag_amcl: %s: omnicamera image (%s) not convertible to mono8: %s", name_.c_str(),
+                        msg->encoding.c_str(), e.what());
+      return;
+    }
+    Frame frame;
+    frame.stamp = msg->header.stamp;
+    frame.id = ++frame_count_;
+    try {
+      core_->detectEdges(image->image, &frame.edges);
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(5.0, "tag_amcl: %s: omnicamera frame ignored: %s", name_.c_str(), e.what());
+      return;
+    }
+    frames_.push_back(std::move(frame));
     while (frames_.size() > 8) frames_.pop_front();
   }
 
@@ -190,29 +211,20 @@ class LandmarkMeasurementModel : public MeasurementModel {
     if (frames_.empty() || !core_->hasOmniCamera()) return;
     size_t best = 0;
     for (size_t k = 1; k < frames_.size(); ++k) {
-      if (std::fabs(frames_[k]->header.stamp.toSec() - context.stamp) <
-          std::fabs(frames_[best]->header.stamp.toSec() - context.stamp)) {
+      if (std::fabs(frames_[k].stamp.toSec() - context.stamp) <
+          std::fabs(frames_[best].stamp.toSec() - context.stamp)) {
         best = k;
       }
     }
-    const sensor_msgs::ImageConstPtr msg = frames_[best];
-    if (msg == handed_) return;
-    const double stamp = msg->header.stamp.toSec();
+    const Frame& frame = frames_[best];
+    if (frame.id == handed_id_) return;
+    const double stamp = frame.stamp.toSec();
     if (std::fabs(stamp - context.stamp) > params_.reweighter.max_frame_age) return;
-    cv_bridge::CvImageConstPtr image;
-    try {
-      image = cv_bridge::toCvShare(msg, "mono8");
-    } catch (const cv_bridge::Exception& e) {
-      ROS_WARN_THROTTLE(5.0, "tag_amcl: %s: omnicamera image (%s) not convertible to mono8: %s", name_.c_str(),
-                        msg->encoding.c_str(), e.what());
-      handed_ = msg;
-      return;
-    }
     Pose2 odom;
     bool has_odom = false;
     try {
       const geometry_msgs::TransformStamped t =
-          tf_buffer_->lookupTransform(odom_frame_, base_frame_, msg->header.stamp, ros::Duration(params_.tf_timeout));
+          tf_buffer_->lookupTransform(odom_frame_, base_frame_, frame.stamp, ros::Duration(params_.tf_timeout));
       odom = Pose2(t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation));
       has_odom = true;
     } catch (const tf2::TransformException& e) {
@@ -220,8 +232,8 @@ class LandmarkMeasurementModel : public MeasurementModel {
       ROS_WARN_THROTTLE(10.0, "tag_amcl: %s: no odometry at an omnicamera frame's stamp (%s): its bearings are "
                         "used without motion compensation", name_.c_str(), e.what());
     }
-    core_->setOmniFrame(image->image, stamp, has_odom ? &odom : nullptr);
-    handed_ = msg;
+    core_->setOmniEdges(frame.edges, stamp, has_odom ? &odom : nullptr);
+    handed_id_ = frame.id;
   }
 
   void publishStatus() {
@@ -250,7 +262,9 @@ class LandmarkMeasurementModel : public MeasurementModel {
                      Value("heading_confidence", s.heading_confidence),
                      Value("extract_ms", s.extract_ms),
                      Value("weight_ms", s.weight_ms),
-                     Value("heading_ms", s.heading_ms)};
+                     Value("heading_ms", s.heading_ms),
+                     Value("frames_detected", s.frames_detected),
+                     Value("frame_ms", s.frame_ms)};
     status_pub_.publish(status);
   }
 
@@ -264,8 +278,15 @@ class LandmarkMeasurementModel : public MeasurementModel {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Subscriber image_sub_;
   ros::Publisher status_pub_;
-  std::deque<sensor_msgs::ImageConstPtr> frames_;
-  sensor_msgs::ImageConstPtr handed_;
+  // The last frames' edges (detected on arrival), for the one nearest a scan.
+  struct Frame {
+    ros::Time stamp;
+    uint64_t id = 0;
+    std::vector<VerticalEdgeBearing> edges;
+  };
+  std::deque<Frame> frames_;
+  uint64_t frame_count_ = 0;
+  uint64_t handed_id_ = 0;  // the frame last given to the core (0: none)
   int frames_without_odom_ = 0;
 };
 

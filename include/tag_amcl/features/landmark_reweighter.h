@@ -3,10 +3,12 @@
 // (filter/particle_reweighter.h): the core of the tag_amcl/LandmarkMeasurementModel
 // plugin (src/plugins/landmark_measurement_model.cpp) and of
 // `tag_amcl_sim_run --landmarks`. At every filter update it
-//   - extracts the features of the update's scan and of the latest
-//     omnicamera frame (laser lines, vertical-edge bearings, their
-//     intersections: LandmarkExtractor, VerticalEdgeDetector, point_landmark.h),
-//     once per scan, shared by the two calls below;
+//   - extracts the features of the update's scan (laser lines:
+//     LandmarkExtractor) and meets them with the latest omnicamera frame's
+//     vertical-edge bearings (point_landmark.h), once per scan, shared by the
+//     two calls below. The bearings themselves (VerticalEdgeDetector) are
+//     found when the frame arrives (setOmniFrame / detectEdges), once per
+//     frame and outside the update: an update only reads them;
 //   - headingHint(): the walls' main directions cross-correlated with the
 //     map's around the filter's estimate (MainDirectionEstimator, the
 //     paper's Fig. 7-8) give the heading; the particles' yaw is then drawn
@@ -80,9 +82,13 @@ struct LandmarkUpdateStats {
   bool heading_offered = false;
   double heading_offset = 0.0;      // rad, measured heading - estimate's
   double heading_confidence = 0.0;
-  double extract_ms = 0.0;  // wall time: extraction (scan + frame), weighting, heading
+  double extract_ms = 0.0;  // wall time: extraction (scan lines + points), weighting, heading
   double weight_ms = 0.0;
   double heading_ms = 0.0;
+  // Frames (not part of any update): edge detection when a frame arrives.
+  int frames_detected = 0;      // frames whose edges were detected since construction
+  double frame_ms = 0.0;        // wall time of the last one's detection
+  double frame_ms_total = 0.0;  // of all of them
 };
 
 class LandmarkReweighter : public ParticleReweighter {
@@ -95,15 +101,28 @@ class LandmarkReweighter : public ParticleReweighter {
   // The omnicamera (needed for edges and points): its calibration and the
   // mirror's focus in base_link (axis vertical). Throws std::invalid_argument
   // for a bad calibration or a band without pixels. May be called once the
-  // mount is known (a plugin that waits for tf).
+  // mount is known (a plugin that waits for tf). Forgets the frame given
+  // before (its bearings came from the previous camera).
   void setOmniCamera(const OmniCameraCalibration& calibration, const Pose2& omnicam_in_base);
   bool hasOmniCamera() const { return edge_detector_ != nullptr; }
 
-  // The latest frame (mono8 or bgr8 of the calibrated size; copied).
-  // odom_at_stamp: base_link in odom at the frame's stamp, to move its
-  // bearings to the scan's time; nullptr when unknown. Ignored without a
-  // camera or with use_omnicam false.
+  // The latest frame (mono8 or bgr8 of the calibrated size): its vertical
+  // edges are detected now (detectEdges) and kept with its stamp, the image
+  // is not. odom_at_stamp: base_link in odom at the frame's stamp, to move
+  // its bearings to the scan's time; nullptr when unknown. Ignored without a
+  // camera or with use_omnicam false. Same as detectEdges + setOmniEdges.
   void setOmniFrame(const cv::Mat& image, double stamp, const Pose2* odom_at_stamp = nullptr);
+
+  // The two halves of setOmniFrame, for a caller that detects when a frame
+  // arrives but knows its odometry only later (the plugin: tf at the
+  // frame's stamp). detectEdges: the frame's bearings (base_link axes at
+  // the frame's time), timed into lastUpdate().frame_ms; false (edges
+  // cleared) without a camera, with use_omnicam false or an empty image.
+  // Throws std::invalid_argument for an image of another size or type.
+  bool detectEdges(const cv::Mat& image, std::vector<VerticalEdgeBearing>* edges);
+  // The latest frame's bearings (from detectEdges), with its stamp and odometry.
+  void setOmniEdges(const std::vector<VerticalEdgeBearing>& edges, double stamp,
+                    const Pose2* odom_at_stamp = nullptr);
 
   bool headingHint(const ReweightContext& context, const ParticleSet& particles, HeadingHint* hint) override;
   bool reweight(const ReweightContext& context, ParticleSet* particles) override;
@@ -127,13 +146,13 @@ class LandmarkReweighter : public ParticleReweighter {
   MainDirectionEstimator main_direction_;
   std::unique_ptr<VerticalEdgeDetector> edge_detector_;
 
-  cv::Mat frame_;
+  // The latest frame: its bearings, stamp and odometry.
   double frame_stamp_ = 0.0;
   bool has_frame_ = false;
   bool frame_has_odom_ = false;
   Pose2 frame_odom_;
-  bool frame_edges_done_ = false;  // edges_ hold the current frame's bearings
   std::vector<VerticalEdgeBearing> frame_edges_;
+  std::vector<VerticalEdgeBearing> detected_edges_;  // setOmniFrame's scratch
 
   // The scan observe() last ran on.
   const LaserScan* observed_scan_ = nullptr;

@@ -277,6 +277,53 @@ TEST(LandmarkReweighterTest, HeadingHintRecoversTheHeading) {
   EXPECT_FALSE(c.reweighter(off)->headingHint(Context(scan, odom, &estimate), cloud(estimate, 0.1, 3 * kDeg), &hint));
 }
 
+// A frame's edges are detected when it arrives (setOmniFrame, or
+// detectEdges when the odometry comes later, as in the plugin), once, and
+// an update only meets them with the scan's lines: both ways give the same
+// observation and weights.
+TEST(LandmarkReweighterTest, EdgesAreDetectedWhenTheFrameArrives) {
+  Corridor& c = World_();
+  const Pose2 truth(12.3, 1.0, 0.0), odom(0, 0, 0);
+  const LaserScan scan = c.scan(truth, 50.0);
+  const cv::Mat frame = c.frame(truth);
+
+  auto whole = c.reweighter();
+  whole->setOmniFrame(frame, scan.stamp, &odom);
+  EXPECT_EQ(whole->lastUpdate().frames_detected, 1);
+  EXPECT_GT(whole->lastUpdate().frame_ms, 0.0);
+  const double frame_ms = whole->lastUpdate().frame_ms;
+  ParticleSet set_whole = AlongCorridor(truth);
+  ASSERT_TRUE(whole->reweight(Context(scan, odom, nullptr), &set_whole));
+  // The update did not detect again.
+  EXPECT_EQ(whole->lastUpdate().frames_detected, 1);
+  EXPECT_EQ(whole->lastUpdate().frame_ms, frame_ms);
+
+  auto halves = c.reweighter();
+  std::vector<VerticalEdgeBearing> edges;
+  ASSERT_TRUE(halves->detectEdges(frame, &edges));
+  EXPECT_EQ(edges.size(), whole->lastObservation().edges.size());
+  halves->setOmniEdges(edges, scan.stamp, &odom);
+  ParticleSet set_halves = AlongCorridor(truth);
+  ASSERT_TRUE(halves->reweight(Context(scan, odom, nullptr), &set_halves));
+  EXPECT_TRUE(halves->lastUpdate().frame_used);
+  EXPECT_GT(halves->lastUpdate().points, 0);
+  EXPECT_EQ(halves->lastUpdate().points, whole->lastUpdate().points);
+  for (size_t i = 0; i < set_whole.size(); ++i) EXPECT_EQ(set_halves.weight()[i], set_whole.weight()[i]);
+
+  // Without a camera, or with use_omnicam false, nothing is detected.
+  LandmarkReweighterParams off;
+  off.use_omnicam = false;
+  auto no_omnicam = c.reweighter(off);
+  EXPECT_FALSE(no_omnicam->detectEdges(frame, &edges));
+  EXPECT_TRUE(edges.empty());
+  EXPECT_EQ(no_omnicam->lastUpdate().frames_detected, 0);
+  // A new camera forgets the frame detected with the old one.
+  whole->setOmniCamera(c.scenario.omnicam.calibration, c.omnicam_in_base);
+  const LaserScan next = c.scan(truth, 50.1);
+  whole->reweight(Context(next, odom, nullptr), &set_whole);
+  EXPECT_FALSE(whole->lastUpdate().frame_used);
+}
+
 // Through the Localizer: the hint and the reweighting once per filter
 // update, and the features extracted once for both.
 TEST(LandmarkReweighterTest, CalledOncePerFilterUpdateInALocalizer) {
