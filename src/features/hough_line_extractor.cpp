@@ -5,14 +5,33 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "tag_amcl/common/format_number.h"
 #include "tag_amcl/features/line_fit.h"
+
+// x86-64 with GCC: the arithmetic loops below also get an AVX2 version,
+// chosen at load time on a CPU that has it (the build stays baseline
+// x86-64). No FMA: the AVX2 version's results equal the baseline's bit for bit.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define TAG_AMCL_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define TAG_AMCL_AVX2_CLONES
+#endif
 
 namespace tag_amcl {
 namespace {
 
 // A Hough cell that yielded nothing: never a peak again, whatever is voted.
 constexpr int kSuppressed = INT_MIN / 2;
+
+// The rho bins of the thetas of one run (cos_k, sin_k from its first theta).
+TAG_AMCL_AVX2_CLONES void RhoBins(const double* __restrict cos_k, const double* __restrict sin_k, int run, double cx,
+                                  double cy, double offset, int* __restrict bins) {
+  for (int t = 0; t < run; ++t) bins[t] = static_cast<int>(cx * cos_k[t] + cy * sin_k[t] + offset);
+}
 
 }  // namespace
 
@@ -63,28 +82,36 @@ HoughLineExtractor::HoughLineExtractor(const HoughLineExtractorParams& params) :
 void HoughLineExtractor::vote(int i, int sign) {
   const LinePointSet& p = *points_;
   const double px = p.x[i] - origin_x_, py = p.y[i] - origin_y_;
-  // Normals the point faces: within half_facing_ of its facing.
-  const double step = 2.0 * M_PI / n_theta_;
-  const double facing = std::atan2(p.facing_y[i], p.facing_x[i]);
-  const int k0 = static_cast<int>(std::ceil((facing - half_facing_) / step));
-  const int k1 = static_cast<int>(std::floor((facing + half_facing_) / step));
+  // Normals the point faces: within half_facing_ of its facing (computed
+  // once per call of extract, for the vote and the vote taken back).
+  if (facing_k0_[i] == INT_MIN) {
+    const double step = 2.0 * M_PI / n_theta_;
+    const double facing = std::atan2(p.facing_y[i], p.facing_x[i]);
+    facing_k0_[i] = static_cast<int>(std::ceil((facing - half_facing_) / step));
+    facing_k1_[i] = static_cast<int>(std::floor((facing + half_facing_) / step));
+  }
+  const int k0 = facing_k0_[i], k1 = facing_k1_[i];
   const double inv_res = 1.0 / params_.rho_resolution;
   const double offset = -rho_min_ * inv_res;
   const double cx = px * inv_res, cy = py * inv_res;
   // The theta range as at most two runs without wrap-around; the bins of a
   // run are computed in one loop the compiler vectorises, then scattered.
+  // Locals, not members, in the loops: the accumulator's stores could
+  // alias an int member, which the compiler would then reload every vote.
+  const int n_rho = n_rho_;
+  const double* cos_k = cos_.data();
+  const double* sin_k = sin_.data();
+  int* bins = bins_.data();
+  int* const accumulator = accumulator_.data();
   int first = ((k0 % n_theta_) + n_theta_) % n_theta_;
   int remaining = k1 - k0 + 1;
   while (remaining > 0) {
     const int run = std::min(remaining, n_theta_ - first);
-    for (int t = 0; t < run; ++t) {
-      bins_[t] = static_cast<int>(cx * cos_[first + t] + cy * sin_[first + t] + offset);
-    }
-    for (int t = 0; t < run; ++t) {
-      const int b = bins_[t];
-      if (static_cast<unsigned>(b) < static_cast<unsigned>(n_rho_)) {
-        accumulator_[static_cast<size_t>(first + t) * n_rho_ + b] += sign;
-      }
+    RhoBins(cos_k + first, sin_k + first, run, cx, cy, offset, bins);
+    int* row = accumulator + static_cast<size_t>(first) * n_rho;
+    for (int t = 0; t < run; ++t, row += n_rho) {
+      const int b = bins[t];
+      if (static_cast<unsigned>(b) < static_cast<unsigned>(n_rho)) row[b] += sign;
     }
     remaining -= run;
     first = 0;
@@ -125,15 +152,53 @@ void HoughLineExtractor::extract(const LinePointSet& points, std::vector<LineSeg
   n_rho_ = static_cast<int>(std::ceil(2.0 * radius / params_.rho_resolution)) + 1;
   accumulator_.assign(static_cast<size_t>(n_theta_) * n_rho_, 0);
   active_.assign(n, 1);
+  facing_k0_.assign(n, INT_MIN);
+  facing_k1_.resize(n);
+  size_t active_count = n;
   for (size_t i = 0; i < n; ++i) vote(static_cast<int>(i), +1);
+  suppressed_.clear();
 
-  const size_t cells = accumulator_.size();
+  // The cells that can still be a peak. After the vote a cell's count only
+  // goes down (inliers taken out, peaks suppressed), so a cell below
+  // min_votes now never reaches it: the search below reads only the cells
+  // at or above it, in index order, and finds the cell the whole
+  // accumulator's max + first-of-max would.
+  strong_.clear();
+  {
+    const int* acc = accumulator_.data();
+    const int min_votes = params_.min_votes;
+    const size_t cells = accumulator_.size();
+    size_t q = 0;
+#if defined(__SSE2__)
+    // Four cells per compare; most groups have none (a few % of the cells qualify).
+    const __m128i below = _mm_set1_epi32(min_votes - 1);
+    for (; q + 4 <= cells; q += 4) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(acc + q));
+      int mask = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(v, below)));
+      while (mask) {
+        strong_.push_back(static_cast<int>(q) + __builtin_ctz(mask));
+        mask &= mask - 1;
+      }
+    }
+#endif
+    for (; q < cells; ++q) {
+      if (acc[q] >= min_votes) strong_.push_back(static_cast<int>(q));
+    }
+  }
+
   while (static_cast<int>(lines->size()) < params_.max_lines) {
-    // Strongest cell (a plain max loop the compiler vectorises).
+    // A point gives at most one vote to a cell: fewer active points than
+    // min_votes and no cell can have them.
+    if (active_count < static_cast<size_t>(params_.min_votes)) break;
     int best = INT_MIN;
-    for (size_t q = 0; q < cells; ++q) best = std::max(best, accumulator_[q]);
+    size_t peak = 0;
+    for (const int q : strong_) {
+      if (accumulator_[q] > best) {
+        best = accumulator_[q];
+        peak = static_cast<size_t>(q);
+      }
+    }
     if (best < params_.min_votes) break;
-    const size_t peak = std::find(accumulator_.begin(), accumulator_.end(), best) - accumulator_.begin();
     const int k = static_cast<int>(peak / n_rho_);
     const int b = static_cast<int>(peak % n_rho_);
     const double rho = rho_min_ + (b + 0.5) * params_.rho_resolution;
@@ -153,7 +218,7 @@ void HoughLineExtractor::extract(const LinePointSet& points, std::vector<LineSeg
       ok = FitLine(points, refined_.data(), static_cast<int>(refined_.size()), params_.sigma_floor, &fit);
     }
     if (!ok || refined_.empty()) {
-      accumulator_[peak] = kSuppressed;
+      suppress(peak);
       continue;
     }
 
@@ -196,15 +261,30 @@ void HoughLineExtractor::extract(const LinePointSet& points, std::vector<LineSeg
       }
       first = q;
     }
-    // The inliers (kept or not) are explained by this line: out of the vote.
-    for (int i : refined_) {
-      active_[i] = 0;
-      vote(i, -1);
+    // The inliers (kept or not) are explained by this line: out of the
+    // vote. Their votes are taken back, or, when fewer points remain than
+    // leave, the accumulator is voted again by the remaining ones (the same
+    // counts; suppressed cells suppressed again).
+    for (int i : refined_) active_[i] = 0;
+    active_count -= refined_.size();
+    if (refined_.size() <= active_count) {
+      for (int i : refined_) vote(i, -1);
+    } else {
+      std::fill(accumulator_.begin(), accumulator_.end(), 0);
+      for (size_t i = 0; i < n; ++i) {
+        if (active_[i]) vote(static_cast<int>(i), +1);
+      }
+      for (const size_t q : suppressed_) accumulator_[q] = kSuppressed;
     }
     // A peak its own fit did not explain (scattered votes) is not tried again.
-    if (accumulator_[peak] >= best) accumulator_[peak] = kSuppressed;
+    if (accumulator_[peak] >= best) suppress(peak);
   }
   points_ = nullptr;
+}
+
+void HoughLineExtractor::suppress(size_t cell) {
+  accumulator_[cell] = kSuppressed;
+  suppressed_.push_back(cell);
 }
 
 }  // namespace tag_amcl

@@ -71,6 +71,7 @@ class HoughLineExtractor {
 
  private:
   void vote(int point, int sign);
+  void suppress(size_t cell);  // never a peak again
   // Points near the line (nx, ny, c) within `distance`, facing it.
   void gather(double nx, double ny, double c, double distance, std::vector<int>* out) const;
 
@@ -84,7 +85,10 @@ class HoughLineExtractor {
   double origin_x_ = 0.0, origin_y_ = 0.0, rho_min_ = 0.0;
   int n_rho_ = 0;
   std::vector<int> accumulator_;  // n_theta_ x n_rho_
+  std::vector<int> strong_;       // cells with min_votes after the vote, ascending
+  std::vector<size_t> suppressed_;
   std::vector<unsigned char> active_;
+  std::vector<int> facing_k0_, facing_k1_;  // per point: the theta range it votes in (INT_MIN: not yet)
   std::vector<int> candidates_, refined_, segment_;
   std::vector<std::pair<double, int>> along_;
 };
