@@ -6,6 +6,15 @@
 
 #include "tag_amcl/common/format_number.h"
 
+// x86-64 with GCC: the arithmetic loops below also get an AVX2 version,
+// chosen at load time on a CPU that has it (the build stays baseline
+// x86-64). No FMA: the AVX2 version's results equal the baseline's bit for bit.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define TAG_AMCL_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define TAG_AMCL_AVX2_CLONES
+#endif
+
 namespace tag_amcl {
 namespace {
 
@@ -14,6 +23,127 @@ inline double WrapSmall(double x) {
   while (x >= M_PI) x -= 2.0 * M_PI;
   while (x < -M_PI) x += 2.0 * M_PI;
   return x;
+}
+
+// min(gate, min over the candidates q of the point's quadratic form at
+// e = (mx - qx[q], my - qy[q])): what pointMahalanobis2 returns, without
+// the argmin. Four independent minima break the loop's dependency chain;
+// a minimum does not depend on the order it is taken in, so the value is
+// the sequential loop's bit for bit (a NaN form is skipped either way).
+inline double MinPointForm(const double* qx, const double* qy, size_t n, double mx, double my, double r_xx,
+                           double r_xy, double r_yy, double gate) {
+  double m0 = gate, m1 = gate, m2 = gate, m3 = gate;
+  auto form = [&](size_t q) {
+    const double ex = mx - qx[q], ey = my - qy[q];
+    return r_xx * ex * ex + 2.0 * r_xy * ex * ey + r_yy * ey * ey;
+  };
+  size_t q = 0;
+  for (; q + 4 <= n; q += 4) {
+    const double d0 = form(q), d1 = form(q + 1), d2 = form(q + 2), d3 = form(q + 3);
+    m0 = d0 < m0 ? d0 : m0;
+    m1 = d1 < m1 ? d1 : m1;
+    m2 = d2 < m2 ? d2 : m2;
+    m3 = d3 < m3 ? d3 : m3;
+  }
+  for (; q < n; ++q) {
+    const double d = form(q);
+    m0 = d < m0 ? d : m0;
+  }
+  m0 = m1 < m0 ? m1 : m0;
+  m2 = m3 < m2 ? m3 : m2;
+  return m2 < m0 ? m2 : m0;
+}
+
+// computeLogLikelihood works on blocks of particles: per feature, first
+// where each particle of the block puts it (arithmetic only, loops the
+// compiler vectorises), then its comparison with the map's candidates.
+constexpr int kBlock = 256;
+// Map points a block's point feature is compared with at most through the
+// vectorised path (MinAtPoint); beyond, the per-particle candidate lists.
+constexpr int kMaxBlockPoints = 24;
+
+struct GridPlacement {
+  double origin_x, origin_y, cos, sin, inv_cell;
+};
+
+// The measured feature at (fx, fy) in base_link, placed in the map by each
+// particle k (x, y, cos, sin of yaw): its map position (mx, my) and its
+// feature-grid coordinates in cells (gx, gy), operation for operation as
+// LandmarkWeighting's single-pose path and FeatureMap::cellOf compute them.
+TAG_AMCL_AVX2_CLONES void Place(const double* __restrict x, const double* __restrict y, const double* __restrict c,
+                                const double* __restrict s, int count, double fx, double fy, GridPlacement g,
+                                double* __restrict mx, double* __restrict my, double* __restrict gx,
+                                double* __restrict gy) {
+  const double origin_x = g.origin_x, origin_y = g.origin_y, gc = g.cos, gs = g.sin, inv_cell = g.inv_cell;
+  for (int k = 0; k < count; ++k) {
+    const double ax = x[k] + c[k] * fx - s[k] * fy, ay = y[k] + s[k] * fx + c[k] * fy;
+    mx[k] = ax;
+    my[k] = ay;
+    const double dx = ax - origin_x, dy = ay - origin_y;
+    gx[k] = (gc * dx + gs * dy) * inv_cell;
+    gy[k] = (-gs * dx + gc * dy) * inv_cell;
+  }
+}
+
+// The cells [i0, i1] x [j0, j1] holding every (gx, gy) of the block that is
+// inside the grid (those outside count as on its border: a superset).
+TAG_AMCL_AVX2_CLONES void CellBox(const double* __restrict gx, const double* __restrict gy, int count, int width,
+                                  int height, int* i0, int* i1, int* j0, int* j1) {
+  int lo_i = width, hi_i = -1, lo_j = height, hi_j = -1;
+  const double last_i = width - 1.0, last_j = height - 1.0;
+  for (int k = 0; k < count; ++k) {
+    // Clamped without a conditional conversion (a NaN goes to 0).
+    const double ax = gx[k] > 0.0 ? gx[k] : 0.0, ay = gy[k] > 0.0 ? gy[k] : 0.0;
+    const int i = static_cast<int>(ax < last_i ? ax : last_i), j = static_cast<int>(ay < last_j ? ay : last_j);
+    lo_i = std::min(lo_i, i);
+    hi_i = std::max(hi_i, i);
+    lo_j = std::min(lo_j, j);
+    hi_j = std::max(hi_j, j);
+  }
+  *i0 = lo_i;
+  *i1 = hi_i;
+  *j0 = lo_j;
+  *j1 = hi_j;
+}
+
+// The cell of grid coordinates (gx, gy) as FeatureMap::cellOf decides it; -1 outside.
+inline int CellAt(double gx, double gy, int width, int height) {
+  if (!(gx >= 0.0 && gy >= 0.0 && gx < width && gy < height)) return -1;
+  return static_cast<int>(gy) * width + static_cast<int>(gx);
+}
+
+// best[k] = min(best[k], the point form of particle k at the map point
+// (qx, qy)) where that point is one of the candidates of particle k's cell.
+// FeatureMap lists for a cell (i, j) the points whose cell is within
+// `neighbourhood` cells of it in i and in j, so for a point of cell
+// (qi, qj) these are the particles with floor(gx) in [qi - r, qi + r] and
+// inside the grid, i.e. lo_x <= gx < hi_x with lo_x = max(0, qi - r),
+// hi_x = min(width, qi + r + 1) (and the same in y). Same form, operation
+// for operation, as MinPointForm.
+TAG_AMCL_AVX2_CLONES void MinAtPoint(int count, const double* __restrict mx, const double* __restrict my,
+                                     const double* __restrict r_xx, const double* __restrict r_xy,
+                                     const double* __restrict r_yy, const double* __restrict gx,
+                                     const double* __restrict gy, double qx, double qy, double lo_x, double hi_x,
+                                     double lo_y, double hi_y, double* __restrict best) {
+  for (int k = 0; k < count; ++k) {
+    const double ex = mx[k] - qx, ey = my[k] - qy;
+    const double d2 = r_xx[k] * ex * ex + 2.0 * r_xy[k] * ex * ey + r_yy[k] * ey * ey;
+    const bool candidate = (gx[k] >= lo_x) & (gx[k] < hi_x) & (gy[k] >= lo_y) & (gy[k] < hi_y);
+    best[k] = candidate & (d2 < best[k]) ? d2 : best[k];
+  }
+}
+
+// A point's information matrix turned by each particle's yaw (see
+// pointMahalanobis2), operation for operation.
+TAG_AMCL_AVX2_CLONES void TurnInformation(const double* __restrict c, const double* __restrict s, int count,
+                                          double i_xx, double i_xy, double i_yy, double* __restrict r_xx,
+                                          double* __restrict r_xy, double* __restrict r_yy) {
+  for (int k = 0; k < count; ++k) {
+    const double cc = c[k] * c[k], ss = s[k] * s[k], cs = c[k] * s[k];
+    r_xx[k] = cc * i_xx - 2.0 * cs * i_xy + ss * i_yy;
+    r_xy[k] = cs * (i_xx - i_yy) + (cc - ss) * i_xy;
+    r_yy[k] = ss * i_xx + 2.0 * cs * i_xy + cc * i_yy;
+  }
 }
 
 }  // namespace
@@ -175,14 +305,104 @@ void LandmarkWeighting::computeLogLikelihood(const ParticleSet& particles, doubl
   double constant = 0.0;
   for (const PreparedLine& m : lines_) constant += m.log_norm;
   for (const PreparedPoint& m : points_) constant += m.log_norm;
-  for (size_t i = 0; i < n; ++i) {
-    const double x = px[i], y = py[i], yaw = pyaw[i];
-    const double c = std::cos(yaw), s = std::sin(yaw);
-    double sum_line = 0.0, sum_point = 0.0;
-    int best;
-    for (const PreparedLine& m : lines_) sum_line += lineMahalanobis2(m, x, y, c, s, yaw, &best);
-    for (const PreparedPoint& m : points_) sum_point += pointMahalanobis2(m, x, y, c, s, &best);
-    log_likelihood[i] = constant - half_lw * sum_line - half_pw * sum_point;
+  const FeatureGrid& grid = map_.grid();
+  const GridPlacement g{grid.origin.x, grid.origin.y, map_.gridCos(), map_.gridSin(), map_.gridInvCell()};
+  const int width = grid.width, height = grid.height, reach = grid.neighbourhood;
+  const double gate = params_.gate_chi2;
+  const double* cos_k = map_.lineCos();
+  const double* sin_k = map_.lineSin();
+  const double* c_k = map_.lineC();
+  const double* alpha_k = map_.lineAlpha();
+  const double* point_x = map_.pointX();
+  const double* point_y = map_.pointY();
+  // Per particle of the block, and per (feature, particle) scratch.
+  double c[kBlock], s[kBlock], sum_line[kBlock], sum_point[kBlock];
+  double mx[kBlock], my[kBlock], gx[kBlock], gy[kBlock], r_xx[kBlock], r_xy[kBlock], r_yy[kBlock], best[kBlock];
+  int box[kMaxBlockPoints];
+  double box_lo_x[kMaxBlockPoints], box_hi_x[kMaxBlockPoints], box_lo_y[kMaxBlockPoints], box_hi_y[kMaxBlockPoints];
+  // Each particle's sums are taken feature after feature in the order of a
+  // per-particle loop (lines, then points), each term with the operations
+  // of lineMahalanobis2 / pointMahalanobis2: the log-likelihoods are the
+  // single-pose path's bit for bit.
+  for (size_t first = 0; first < n; first += kBlock) {
+    const int count = static_cast<int>(std::min<size_t>(kBlock, n - first));
+    const double* x = px + first;
+    const double* y = py + first;
+    const double* yaw = pyaw + first;
+    for (int k = 0; k < count; ++k) {
+      c[k] = std::cos(yaw[k]);
+      s[k] = std::sin(yaw[k]);
+      sum_line[k] = 0.0;
+      sum_point[k] = 0.0;
+    }
+    for (const PreparedLine& m : lines_) {
+      Place(x, y, c, s, count, m.mid_x, m.mid_y, g, mx, my, gx, gy);
+      for (int k = 0; k < count; ++k) {
+        double best_d2 = gate;
+        const int cell = CellAt(gx[k], gy[k], width, height);
+        if (cell >= 0) {
+          for (const int q : map_.lineCandidates(cell)) {
+            // Predicted in base_link: alpha_q - yaw, c_q - t . n_q.
+            const double da = WrapSmall(m.alpha + yaw[k] - alpha_k[q]);
+            if (std::fabs(da) > m.alpha_gate) continue;
+            const double dc = m.c - (c_k[q] - x[k] * cos_k[q] - y[k] * sin_k[q]);
+            const double d2 = m.i_aa * da * da + 2.0 * m.i_ac * da * dc + m.i_cc * dc * dc;
+            best_d2 = d2 < best_d2 ? d2 : best_d2;
+          }
+        }
+        sum_line[k] += best_d2;
+      }
+    }
+    for (const PreparedPoint& m : points_) {
+      Place(x, y, c, s, count, m.x, m.y, g, mx, my, gx, gy);
+      TurnInformation(c, s, count, m.i_xx, m.i_xy, m.i_yy, r_xx, r_xy, r_yy);
+      // A tracking cloud puts the point in a few cells: the map points
+      // within reach of those cells' bounding box hold every particle's
+      // candidates. When they are few, each is compared with all the
+      // particles at once, counted where it is one of the particle's
+      // candidates (MinAtPoint): the same minimum as the lists give.
+      int i0, i1, j0, j1;
+      CellBox(gx, gy, count, width, height, &i0, &i1, &j0, &j1);
+      int box_points = 0;
+      bool few = true;
+      for (int j = std::max(0, j0 - reach); few && j <= std::min(height - 1, j1 + reach); ++j) {
+        for (int i = std::max(0, i0 - reach); few && i <= std::min(width - 1, i1 + reach); ++i) {
+          for (const int q : map_.pointsInCell(i, j)) {
+            if (box_points == kMaxBlockPoints) {
+              few = false;
+              break;
+            }
+            box[box_points] = q;
+            box_lo_x[box_points] = std::max(0, i - reach);
+            box_hi_x[box_points] = std::min(width, i + reach + 1);
+            box_lo_y[box_points] = std::max(0, j - reach);
+            box_hi_y[box_points] = std::min(height, j + reach + 1);
+            ++box_points;
+          }
+        }
+      }
+      if (few) {
+        for (int k = 0; k < count; ++k) best[k] = gate;
+        for (int b = 0; b < box_points; ++b) {
+          MinAtPoint(count, mx, my, r_xx, r_xy, r_yy, gx, gy, point_x[box[b]], point_y[box[b]], box_lo_x[b],
+                     box_hi_x[b], box_lo_y[b], box_hi_y[b], best);
+        }
+        for (int k = 0; k < count; ++k) sum_point[k] += best[k];
+        continue;
+      }
+      for (int k = 0; k < count; ++k) {
+        double best_d2 = gate;
+        const int cell = CellAt(gx[k], gy[k], width, height);
+        if (cell >= 0) {
+          best_d2 = MinPointForm(map_.pointCandidateX(cell), map_.pointCandidateY(cell),
+                                 map_.pointCandidates(cell).size(), mx[k], my[k], r_xx[k], r_xy[k], r_yy[k], gate);
+        }
+        sum_point[k] += best_d2;
+      }
+    }
+    for (int k = 0; k < count; ++k) {
+      log_likelihood[first + k] = constant - half_lw * sum_line[k] - half_pw * sum_point[k];
+    }
   }
 }
 

@@ -78,6 +78,10 @@ class FeatureMap {
     return true;
   }
   int cellIndex(int i, int j) const { return j * grid_.width + i; }
+  // What cellOf computes with (for loops that place many points at once).
+  double gridCos() const { return cos_; }
+  double gridSin() const { return sin_; }
+  double gridInvCell() const { return inv_cell_; }
 
   // What falls in a cell (the paper's per-cell contents).
   FeatureIndexRange linesInCell(int i, int j) const { return Range(line_cells_, cellIndex(i, j)); }

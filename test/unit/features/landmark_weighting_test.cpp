@@ -1,7 +1,7 @@
 // Eq. 3 in log space: the Gaussian product for a line and a point checked
 // against a hand computation, the gate, orientation-aware association, the
-// weights applied to a particle set, and on a simulated scan the true pose
-// scoring best.
+// weights applied to a particle set, the set's log-likelihoods equal to the
+// single pose's, and on a simulated scan the true pose scoring best.
 
 #include "tag_amcl/features/landmark_weighting.h"
 
@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "feature_test_scenes.h"
+#include "tag_amcl/common/random.h"
 #include "tag_amcl/features/feature_map_builder.h"
 #include "tag_amcl/features/hough_line_extractor.h"
 #include "testing/scan_simulator.h"
@@ -211,6 +212,125 @@ TEST(LandmarkWeightingTest, TruePoseScoresBestOnASimulatedScan) {
   EXPECT_NEAR(best.x, truth.x, 0.021);
   EXPECT_NEAR(best.y, truth.y, 0.021);
   EXPECT_NEAR(AngleDiff(best.yaw, truth.yaw), 0.0, 0.0051);
+}
+
+// computeLogLikelihood takes a whole set at once (blocks of particles, the
+// map points near a tight cloud compared with all its particles together,
+// the per-cell candidate lists otherwise): it must give every particle what
+// the single-pose logLikelihood gives, for a tight cloud, a spread-out one
+// and particles that put the features outside the grid.
+TEST(LandmarkWeightingTest, TheParticleSetGetsTheSinglePoseLogLikelihoods) {
+  // A 20 m x 4 m corridor: walls y = 0 (normal +y) and y = 3 (normal -y),
+  // a point landmark every 0.2 m along both (two or three per cell).
+  FeatureGrid grid{Pose2(0.0, -0.5, 0.0), 0.5, 40, 8, 1};
+  LineSegment lower, upper;
+  lower.alpha = M_PI / 2;
+  lower.c = 0.0;
+  lower.start = {0, 0};
+  lower.end = {20, 0};
+  upper.alpha = -M_PI / 2;
+  upper.c = -3.0;
+  upper.start = {20, 3};
+  upper.end = {0, 3};
+  std::vector<MapPoint> map_points;
+  for (double x = 0.1; x < 20.0; x += 0.2) {
+    map_points.push_back({Eigen::Vector2d(x, 0.0), MapPointKind::kVerticalEdge});
+    map_points.push_back({Eigen::Vector2d(x, 3.0), MapPointKind::kVerticalEdge});
+  }
+  const FeatureMap map(grid, {lower, upper}, map_points);
+  // Measured from the truth: both walls and eight points, a little off.
+  const Pose2 truth(5.0, 1.5, 0.1);
+  const Pose2 inv = truth.inverse();
+  LandmarkObservation obs;
+  for (const LineSegment& wall : {lower, upper}) {
+    LineSegment l;
+    l.alpha = NormalizeAngle(wall.alpha - truth.yaw + 0.003);
+    l.c = wall.c - (truth.x * std::cos(wall.alpha) + truth.y * std::sin(wall.alpha)) + 0.01;
+    inv.transformPoint(truth.x - 2.0, wall.start.y(), &l.start.x(), &l.start.y());
+    inv.transformPoint(truth.x + 2.0, wall.start.y(), &l.end.x(), &l.end.y());
+    l.var_alpha = 1e-5;
+    l.var_c = 1e-4;
+    obs.lines.push_back(l);
+  }
+  for (int k = 0; k < 8; ++k) {
+    const MapPoint& q = map_points[2 * (22 + k) + k % 2];
+    PointLandmark p;
+    inv.transformPoint(q.position.x() + 0.02, q.position.y() - 0.01, &p.position.x(), &p.position.y());
+    // Two uncertain enough that map points beyond the candidate cells
+    // would be within the gate: association must keep to the candidates.
+    if (k == 6) {
+      p.covariance << 0.3, 0.05, 0.05, 0.02;
+    } else if (k == 7) {
+      p.covariance << 0.25, 0.0, 0.0, 0.25;
+    } else {
+      p.covariance << 4e-4, 1e-4, 1e-4, 9e-4;
+    }
+    p.confidence = 1.0 - 0.01 * k;
+    obs.points.push_back(p);
+  }
+  LandmarkWeighting weighting(LandmarkWeightingParams{}, map);
+  ASSERT_EQ(weighting.prepare(obs), 10);
+
+  Rng rng(3);
+  for (const double sigma : {0.03, 1.5}) {
+    ParticleSet particles(300);
+    particles.resize(300);
+    for (int i = 0; i < 300; ++i) {
+      particles.setPose(i, Pose2(truth.x + rng.gaussian(sigma), truth.y + rng.gaussian(0.3 * sigma),
+                                 truth.yaw + rng.gaussian(0.15 * sigma)));
+    }
+    if (sigma > 1.0) {
+      particles.setPose(0, Pose2(-3.0, 1.5, 0.0));  // every feature outside the grid
+      particles.setPose(1, Pose2(5.0, 6.0, 0.0));
+    }
+    std::vector<double> ll(300);
+    weighting.computeLogLikelihood(particles, ll.data());
+    int explained = 0;
+    std::vector<FeatureAssociation> associations;
+    for (int i = 0; i < 300; ++i) {
+      const double single = weighting.logLikelihood(particles.pose(i), &associations);
+      EXPECT_NEAR(ll[i], single, 1e-9 * (1.0 + std::fabs(single))) << "sigma " << sigma << ", particle " << i;
+      for (const FeatureAssociation& a : associations) explained += a.map_feature >= 0 ? 1 : 0;
+    }
+    // The tight cloud explains nearly everything, the spread one a part.
+    if (sigma < 1.0) {
+      EXPECT_GT(explained, 9 * 300 * 9 / 10);
+    } else {
+      EXPECT_GT(explained, 300);
+      EXPECT_LT(explained, 5 * 300);
+    }
+  }
+
+  // Two lone map points three cells apart and an uncertain measured point
+  // between them (both within its gate): a particle may match only the one
+  // among its cell's candidates, also when the cloud straddles the cells.
+  FeatureGrid small{Pose2(0.0, 0.0, 0.0), 0.5, 10, 2, 1};
+  const FeatureMap lone(small, {},
+                        {{Eigen::Vector2d(1.1, 0.25), MapPointKind::kVerticalEdge},
+                         {Eigen::Vector2d(2.6, 0.25), MapPointKind::kVerticalEdge}});
+  LandmarkObservation between;
+  PointLandmark p;
+  p.position = Eigen::Vector2d(1.0, 0.0);  // at (1.85, 0.25) from (0.85, 0.25, 0)
+  p.covariance << 0.25, 0.0, 0.0, 0.25;
+  p.confidence = 1.0;
+  between.points.push_back(p);
+  LandmarkWeighting lone_weighting(LandmarkWeightingParams{}, lone);
+  ASSERT_EQ(lone_weighting.prepare(between), 1);
+  ParticleSet straddling(200);
+  straddling.resize(200);
+  for (int i = 0; i < 200; ++i) straddling.setPose(i, Pose2(0.85 + rng.gaussian(0.15), 0.25, 0.0));
+  std::vector<double> ll(200);
+  lone_weighting.computeLogLikelihood(straddling, ll.data());
+  std::vector<FeatureAssociation> associations;
+  int first = 0, second = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double single = lone_weighting.logLikelihood(straddling.pose(i), &associations);
+    EXPECT_NEAR(ll[i], single, 1e-9 * (1.0 + std::fabs(single))) << "straddling particle " << i;
+    first += associations[0].map_feature == 0 ? 1 : 0;
+    second += associations[0].map_feature == 1 ? 1 : 0;
+  }
+  EXPECT_GT(first, 20);
+  EXPECT_GT(second, 20);
 }
 
 TEST(LandmarkWeightingTest, BadParametersAreNamed) {
