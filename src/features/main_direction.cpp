@@ -113,12 +113,20 @@ HeadingCorrection MainDirectionEstimator::estimate(const std::vector<LineSegment
   // corr(s) = sum_k scan[k] map[k + s]: the map is the scan turned by s bins.
   const double bin = params_.period / n_bins_;
   const int max_shift = std::min(n_bins_ / 2 - 1, static_cast<int>(std::floor(params_.max_offset / bin)));
+  // Only the scan's non-zero bins (a few bumps' worth of the histogram):
+  // a zero bin adds +0 (the map's bins are finite and >= 0), so skipping
+  // it leaves every sum as the full loop's, bit for bit.
+  scan_nonzero_.clear();
+  for (int k = 0; k < n_bins_; ++k) {
+    if (scan_hist_[k] != 0.0) scan_nonzero_.push_back(k);
+  }
   correlation_.assign(2 * max_shift + 1, 0.0);
   for (int s = -max_shift; s <= max_shift; ++s) {
     double sum = 0.0;
-    int j = (s % n_bins_ + n_bins_) % n_bins_;
-    for (int k = 0; k < n_bins_; ++k, ++j) {
-      if (j == n_bins_) j = 0;
+    const int shift = (s % n_bins_ + n_bins_) % n_bins_;
+    for (const int k : scan_nonzero_) {
+      int j = k + shift;
+      if (j >= n_bins_) j -= n_bins_;
       sum += scan_hist_[k] * map_hist_[j];
     }
     correlation_[s + max_shift] = sum;

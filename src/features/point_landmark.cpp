@@ -67,9 +67,17 @@ void IntersectEdgesWithLines(const std::vector<VerticalEdgeBearing>& edges, doub
       const LineSegment& hit = lines[best];
       const double cos_window = std::cos(params.occlusion_angle);
       const double in_front = best_t - params.occlusion_margin - params.occlusion_fraction * best_t;
+      // Two cheap tests first, each true only where the exact test below
+      // would skip the point too: behind the camera (dot < 0 <= the cosine
+      // bound), or beyond in_front by more than hypot's and the square's
+      // rounding (1e-10 relative, far above a few ulps).
+      const bool behind_skips = cos_window >= 0.0;
+      const double far2 = in_front > 0.0 ? in_front * in_front * (1.0 + 1e-10) : 0.0;
       bool occluded = false;
-      for (size_t i = 0; i < scan_points->size() && !occluded; ++i) {
+      for (size_t i = 0; i < scan_points->size() && !occluded && in_front > 0.0; ++i) {
         const double qx = scan_points->x[i] - p0.x(), qy = scan_points->y[i] - p0.y();
+        if (behind_skips && qx * u.x() + qy * u.y() < 0.0) continue;
+        if (qx * qx + qy * qy > far2) continue;
         const double range = std::hypot(qx, qy);
         if (range >= in_front || range <= 0.0) continue;
         if ((qx * u.x() + qy * u.y()) < cos_window * range) continue;

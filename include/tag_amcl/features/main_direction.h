@@ -74,6 +74,7 @@ class MainDirectionEstimator {
   const FeatureMap& map_;
   int n_bins_ = 0;
   std::vector<double> scan_hist_, map_hist_, correlation_;
+  std::vector<int> scan_nonzero_;  // bins of scan_hist_ that are not 0
   std::vector<LineSegment> near_;
 };
 
