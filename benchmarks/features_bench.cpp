@@ -8,7 +8,11 @@
 //   heading    main-direction histogram + cross-correlation
 //   map        building the feature map of the corridor (and of the Intel
 //              map when ../shared/data is there)
-// Goals (issue 6): edges <= 10 ms per frame, weighting <= 1 ms at 2000.
+//   plugin     LandmarkReweighter as the filter calls it: a frame's edges
+//              when it arrives (setOmniFrame, once per frame), and per
+//              update headingHint + reweight (lines, points from the
+//              frame's bearings, eq. 3, main directions) for N particles
+// Goals (issue 6): edges <= 10 ms per frame, <= 1 ms per update at 2000.
 //
 // Usage: features_bench [--reps R] [--particles N] [--root PACKAGE_DIR]
 // (the package is found from the executable's catkin workspace by default).
@@ -25,6 +29,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,6 +37,7 @@
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/features/feature_map_builder.h"
 #include "tag_amcl/features/landmark_extractor.h"
+#include "tag_amcl/features/landmark_reweighter.h"
 #include "tag_amcl/features/landmark_weighting.h"
 #include "tag_amcl/features/main_direction.h"
 #include "tag_amcl/map/map_loader.h"
@@ -214,6 +220,39 @@ int Main(int argc, char** argv) {
            const HeadingCorrection h = heading.estimate(observations[k % n_inputs].lines, poses[k % n_inputs]);
            if (!std::isfinite(h.offset)) std::printf("!");
          }));
+
+  // The plugin's core as the filter calls it: the frame when it arrives,
+  // then one update (hint + reweight) per scan, the set drawn around the
+  // pose as above (its spread below heading_max_sigma_*: the hint's
+  // correlation runs). Odometry = the pose, frame and scan at one stamp.
+  LandmarkReweighter plugin(LandmarkReweighterParams{}, std::make_shared<const FeatureMap>(map));
+  plugin.setOmniCamera(scenario.omnicam.calibration, omnicam_in_base);
+  std::vector<double> frame_ms, update_ms;
+  int update_points = 0;
+  for (int k = 0; k < reps; ++k) {
+    draw(k);
+    const int in = k % n_inputs;
+    const double stamp = 100.0 + 0.1 * k;
+    auto t0 = Clock::now();
+    plugin.setOmniFrame(images[in], stamp, &poses[in]);
+    frame_ms.push_back(MsSince(t0, Clock::now()));
+    ReweightContext context;
+    context.stamp = stamp;
+    context.scan = &scans[in];
+    context.odom_pose = poses[in];
+    context.estimate = poses[in];
+    context.has_estimate = true;
+    HeadingHint hint;
+    t0 = Clock::now();
+    plugin.headingHint(context, particles, &hint);
+    plugin.reweight(context, &particles);
+    update_ms.push_back(MsSince(t0, Clock::now()));
+    update_points += plugin.lastUpdate().points;
+  }
+  Report("plugin: a frame arrives (its edges)", bench::Summarize(frame_ms), 10.0);
+  std::snprintf(name, sizeof(name), "plugin: one update, %d particles", n_particles);
+  Report(name, bench::Summarize(update_ms), n_particles == 2000 ? 1.0 : -1.0);
+  std::printf("%-44s %.1f\n", "  point landmarks per update", static_cast<double>(update_points) / reps);
   return 0;
 }
 
