@@ -199,12 +199,18 @@ void CameraRenderer::renderTags(const Pose2& base_in_map, float* color, const fl
         ++edges;
         float background[3] = {out[0], C == 3 ? out[1] : 0.0f, C == 3 ? out[2] : 0.0f};
         float acc[3] = {0, 0, 0};
+        // n x n samples on a sheared grid (n-rooks on the n^2 x n^2 sub-grid):
+        // every sample has its own column and row, so an edge parallel to
+        // the pixel grid takes n^2 + 1 coverage values, not n + 1 as on a
+        // regular grid (which quantised such edges to 1/n px and made the
+        // detected range of a far tag jump between a few values).
+        const float inv_n2 = 1.0f / (n_ss * n_ss);
         for (int j = 0; j < n_ss; ++j) {
-          const float fy = (j + 0.5f) / n_ss;
-          const Eigen::Vector3f left = (1 - fy) * r00 + fy * r01;
-          const Eigen::Vector3f right = (1 - fy) * r10 + fy * r11;
           for (int i = 0; i < n_ss; ++i) {
-            const float fx = (i + 0.5f) / n_ss;
+            const float fx = (n_ss * i + j + 0.5f) * inv_n2;
+            const float fy = (n_ss * j + i + 0.5f) * inv_n2;
+            const Eigen::Vector3f left = (1 - fy) * r00 + fy * r01;
+            const Eigen::Vector3f right = (1 - fy) * r10 + fy * r11;
             float d;
             const int cls = classify((1 - fx) * left + fx * right, &d);
             if (cls < 0) {
@@ -215,8 +221,7 @@ void CameraRenderer::renderTags(const Pose2& base_in_map, float* color, const fl
             }
           }
         }
-        const float inv = 1.0f / (n_ss * n_ss);
-        for (int ch = 0; ch < C; ++ch) out[ch] = acc[ch] * inv;
+        for (int ch = 0; ch < C; ++ch) out[ch] = acc[ch] * inv_n2;
       }
     }
   }

@@ -6,8 +6,9 @@
 // Walls and floor come from SceneRenderer. Each tag is then projected, and
 // only the pixels of its bounding box are visited: a pixel whose four
 // corners fall in the same tag cell takes that cell's shade, a pixel across
-// a cell or border edge is supersampled n x n (ray / tag-plane
-// intersections), which is what makes the detector's sub-pixel edge fit
+// a cell or border edge is supersampled with n x n rays on a sheared grid
+// (ray / tag-plane intersections; every ray in its own sub-pixel row and
+// column), which is what makes the detector's sub-pixel edge fit
 // behave as on a real image. A tag is hidden where the scene in front of it
 // is nearer (a machine, a wall).
 
