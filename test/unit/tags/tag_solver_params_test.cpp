@@ -29,11 +29,12 @@ TEST(TagSolverParamsTest, NoiseModelQuadraticInRangeWithIncidenceFactor) {
 // 5 m head-on, about half at 60 deg, positive at grazing incidence.
 TEST(TagSolverParamsTest, FittedDefaults) {
   const TagSolverParams p;
-  EXPECT_NEAR(p.positionSigma(1.0), 0.0029, 0.0001);
-  EXPECT_NEAR(p.positionSigma(3.0), 0.0253, 0.0002);
-  EXPECT_NEAR(p.positionSigma(5.0), 0.0701, 0.0005);
-  EXPECT_NEAR(p.positionSigma(5.0, M_PI / 3), 0.0701 * 0.525, 0.0005);
-  EXPECT_LT(p.positionSigma(3.0, 1.0), p.positionSigma(3.0));
+  // 0.00005 + 0.0019 r^2, times 1 + 0.5 (1 - cos theta) (docs/tags.md).
+  EXPECT_NEAR(p.positionSigma(1.0), 0.00195, 0.00001);
+  EXPECT_NEAR(p.positionSigma(3.0), 0.01715, 0.00002);
+  EXPECT_NEAR(p.positionSigma(5.0), 0.04755, 0.00005);
+  EXPECT_NEAR(p.positionSigma(5.0, M_PI / 3), 0.04755 * 1.25, 0.00005);
+  EXPECT_GT(p.positionSigma(3.0, 1.0), p.positionSigma(3.0));  // an oblique tag is worse placed
   EXPECT_GT(p.positionSigma(3.0, M_PI / 2), 0.0);
 }
 
