@@ -22,7 +22,7 @@ min_decision_margin: 20.0
 # libapriltag's edge fit on rendered frames, half the range error at 5 m,
 # ~0.2-0.5 ms per tag. A refused alignment keeps libapriltag's corners.
 refine_corners: true
-refine_min_edge_px: 24.0       # px, smaller tags are not refined
+refine_min_edge_px: 12.0       # px, smaller tags are not refined
 refine_min_correlation: 0.8    # pattern vs image, below: refused (hidden, smeared)
 refine_max_corner_shift: 2.0   # px, a corner moving more: refused
 

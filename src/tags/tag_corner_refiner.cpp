@@ -66,8 +66,9 @@ TagCornerRefiner::~TagCornerRefiner() = default;
 TagCornerRefiner::TagCornerRefiner(TagCornerRefiner&&) noexcept = default;
 TagCornerRefiner& TagCornerRefiner::operator=(TagCornerRefiner&&) noexcept = default;
 
-const TagCornerRefiner::Template& TagCornerRefiner::templateFor(const TagPattern& pattern, int ppc) {
-  auto key = std::make_tuple(pattern.family, pattern.id, ppc);
+const TagCornerRefiner::Template& TagCornerRefiner::templateFor(const TagPattern& pattern, int ppc, double blur) {
+  auto key = std::make_tuple(pattern.family, pattern.id, ppc, static_cast<int>(std::lround(blur * 20.0)));
+  blur = std::get<3>(key) / 20.0;
   auto found = templates_.find(key);
   if (found != templates_.end()) return *found->second;
 
@@ -78,7 +79,7 @@ const TagCornerRefiner::Template& TagCornerRefiner::templateFor(const TagPattern
     for (int q = 0; q < size; ++q) row[q] = pattern.at(q / ppc, r / ppc) ? 1.0f : 0.0f;
   }
   // Outside the printed square nothing is known: replicate its light ring.
-  cv::GaussianBlur(image, image, cv::Size(0, 0), params_.template_blur, 0, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(image, image, cv::Size(0, 0), blur, 0, cv::BORDER_REPLICATE);
 
   auto t = std::make_unique<Template>();
   t->half_extent = pattern.total_width / 2.0;
@@ -151,11 +152,21 @@ bool TagCornerRefiner::refine(const cv::Mat& gray8, const TagPattern& pattern, c
   }
   const int ppc = std::clamp(static_cast<int>(std::lround(shortest / pattern.width_at_border)),
                              params_.min_pixels_per_cell, params_.max_pixels_per_cell);
-  const Template& t = templateFor(pattern, ppc);
+  // Image pixels per template pixel; the image is blurred by template_blur
+  // of them, the template by as much plus what the image's own sampling
+  // adds: each pixel integrates its area (variance 1/12 px^2), and every
+  // bilinear resampling another 1/6 on average (the alignment's, and the
+  // undistortion's when there is one). A template sharper than the image
+  // fits a black square's rounded corners with a smaller square: far tags
+  // read up to 0.3 % too far without this.
+  const bool distorted = lens != nullptr && !lens->isPinhole();
+  const double scale = shortest / (pattern.width_at_border * ppc);
+  const double image_blur = params_.template_blur * scale;
+  const double sampling_variance = 1.0 / 12.0 + (distorted ? 2.0 : 1.0) / 6.0;
+  const Template& t = templateFor(pattern, ppc, std::sqrt(image_blur * image_blur + sampling_variance) / scale);
 
   // Corners in ideal pixels K (x, y, 1) of the undistorted normalised
   // coordinates; without distortion these are the raw pixels.
-  const bool distorted = lens != nullptr && !lens->isPinhole();
   std::vector<cv::Point2d> ideal(4);
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
   if (distorted) {
@@ -246,7 +257,6 @@ bool TagCornerRefiner::refine(const cv::Mat& gray8, const TagPattern& pattern, c
   // shortest / (width_at_border * ppc) of them), so that the two differ by
   // the camera's own blur only: a blurred template against a sharp image
   // rounds the pattern's corners differently and biases the fit.
-  const double image_blur = params_.template_blur * shortest / (pattern.width_at_border * ppc);
   cv::GaussianBlur(patch, patch, cv::Size(0, 0), image_blur, 0, cv::BORDER_REPLICATE);
   const Eigen::Matrix3d to_patch = (Eigen::Matrix3d() << 1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1).finished();
 

@@ -43,8 +43,9 @@ struct TagCornerRefinerParams {
   int min_pixels_per_cell = 4;
   int max_pixels_per_cell = 8;
   // Tags whose shortest edge is below this many image pixels keep their
-  // libapriltag corners (their cells are ~3 px: little to gain).
-  double min_edge_px = 24.0;
+  // libapriltag corners (cells of 1.5 px: the pattern is no longer
+  // resolved). Refining down to it matters most for far oblique tags.
+  double min_edge_px = 12.0;
   // Gauss-Newton iterations, and the corner motion (px) of one step below
   // which the alignment has converged.
   int max_iterations = 20;
@@ -86,10 +87,12 @@ class TagCornerRefiner {
   struct Template;  // gradients and Hessian of one pattern at one scale
 
  private:
-  const Template& templateFor(const TagPattern& pattern, int pixels_per_cell);
+  // The template of `pattern` at `pixels_per_cell`, blurred by `blur`
+  // template pixels (rounded to 1/20).
+  const Template& templateFor(const TagPattern& pattern, int pixels_per_cell, double blur);
 
   TagCornerRefinerParams params_;
-  std::map<std::tuple<std::string, int, int>, std::unique_ptr<Template>> templates_;
+  std::map<std::tuple<std::string, int, int, int>, std::unique_ptr<Template>> templates_;
 };
 
 }  // namespace tag_amcl
