@@ -145,6 +145,7 @@ struct SimulatedRun::Impl : public SimulatorSink {
       if (odometryAt(pending_omni_t, &odom)) {
         landmarks->setOmniFrame(pending_omni, pending_omni_t, &odom);
         ++counts.omni_frames;
+        counts.omni_frame_seconds += 1e-3 * landmarks->lastUpdate().frame_ms;
         pending_omni.release();
       }
     }

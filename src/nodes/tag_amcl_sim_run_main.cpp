@@ -242,10 +242,12 @@ int main(int argc, char** argv) {
                 c.camera_frames, c.camera_frames ? 1e3 * c.tag_processing_seconds / c.camera_frames : 0.0,
                 c.seeds);
     if (options.use_landmarks) {
-      std::printf("tag_amcl_sim_run: landmarks: feature map %zu lines, %zu points; %d omnicamera frames; %d of %d "
-                  "updates reweighted, %d heading hints; %.3f ms/update in the plugin of %.3f ms/update\n",
-                  c.feature_map_lines, c.feature_map_points, c.omni_frames, c.landmark_reweighted, c.filter_updates,
-                  c.heading_hints, c.filter_updates ? 1e3 * c.landmark_seconds / c.filter_updates : 0.0,
+      std::printf("tag_amcl_sim_run: landmarks: feature map %zu lines, %zu points; %d omnicamera frames (edges "
+                  "%.3f ms/frame when each arrives); %d of %d updates reweighted, %d heading hints; %.3f ms/update "
+                  "in the plugin of %.3f ms/update\n",
+                  c.feature_map_lines, c.feature_map_points, c.omni_frames,
+                  c.omni_frames ? 1e3 * c.omni_frame_seconds / c.omni_frames : 0.0, c.landmark_reweighted,
+                  c.filter_updates, c.heading_hints, c.filter_updates ? 1e3 * c.landmark_seconds / c.filter_updates : 0.0,
                   c.filter_updates ? 1e3 * c.filter_update_seconds / c.filter_updates : 0.0);
     }
   } catch (const std::exception& e) {

@@ -76,7 +76,8 @@ struct RunCounts {
   // use_landmarks:
   int omni_frames = 0;                  // handed to the landmark reweighter
   int landmark_reweighted = 0, heading_hints = 0;
-  double landmark_seconds = 0.0;        // wall time in the reweighter (extraction, weighting, heading)
+  double landmark_seconds = 0.0;        // wall time in the reweighter per update (extraction, weighting, heading)
+  double omni_frame_seconds = 0.0;      // wall time detecting the frames' edges (when each arrives)
   size_t feature_map_lines = 0, feature_map_points = 0;
 };
 
