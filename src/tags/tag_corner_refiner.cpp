@@ -206,7 +206,7 @@ bool TagCornerRefiner::refine(const cv::Mat& gray8, const TagPattern& pattern, c
   cv::Rect roi(static_cast<int>(std::floor(u_min - margin)), static_cast<int>(std::floor(v_min - margin)), 0, 0);
   roi.width = static_cast<int>(std::ceil(u_max + margin)) - roi.x + 1;
   roi.height = static_cast<int>(std::ceil(v_max + margin)) - roi.y + 1;
-  if (!(roi.width > 0 && roi.height > 0 && roi.area() < gray8.total() + 1)) {
+  if (!(roi.width > 0 && roi.height > 0 && static_cast<size_t>(roi.area()) <= gray8.total())) {
     return Refuse(why_not, "tag's neighbourhood is not in the image");
   }
   cv::Mat patch;
