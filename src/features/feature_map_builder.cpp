@@ -28,6 +28,14 @@ bool Intersect(const LineSegment& a, const LineSegment& b, Eigen::Vector2d* p) {
   return true;
 }
 
+// One message with every validation error; nothing when there is none.
+void ThrowIfAny(const std::vector<std::string>& errors) {
+  if (errors.empty()) return;
+  std::string all;
+  for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
+  throw std::invalid_argument(all);
+}
+
 }  // namespace
 
 std::vector<std::string> ValidateFeatureMapBuildParams(const FeatureMapBuildParams& p, const std::string& prefix) {
@@ -82,17 +90,29 @@ FeatureMap BuildFeatureMap(const OccupancyMap& map, const FeatureMapBuildParams&
                            const std::vector<Eigen::Vector2d>& vertical_edges) {
   std::vector<std::string> errors = ValidateFeatureMapBuildParams(params);
   if (map.empty()) errors.push_back("feature_map: the occupancy map is empty");
-  if (!errors.empty()) {
-    std::string all;
-    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfAny(errors);
   const double res = map.resolution();
   LinePointSet faces;
   MapFacePoints(map, &faces, params.face_offset);
-  HoughLineExtractor extractor(ResolveLineParams(params.lines, res));
+  // The feature grid: the occupancy map's origin, whole map cells per cell.
+  FeatureGrid grid;
+  grid.origin = map.origin();
+  const int block = std::max(1, static_cast<int>(std::lround(params.cell_size / res)));
+  grid.cell_size = block * res;
+  grid.width = (map.width() + block - 1) / block;
+  grid.height = (map.height() + block - 1) / block;
+  return BuildFeatureMapFromPoints(faces, res, grid, params, vertical_edges);
+}
+
+FeatureMap BuildFeatureMapFromPoints(const LinePointSet& surface, double resolution, FeatureGrid grid,
+                                     const FeatureMapBuildParams& params,
+                                     const std::vector<Eigen::Vector2d>& vertical_edges) {
+  std::vector<std::string> errors = ValidateFeatureMapBuildParams(params);
+  if (!(resolution > 0.0)) errors.push_back("feature_map: resolution (" + FormatNumber(resolution) + ") must be > 0");
+  ThrowIfAny(errors);
+  HoughLineExtractor extractor(ResolveLineParams(params.lines, resolution));
   std::vector<LineSegment> lines;
-  extractor.extract(faces, &lines);
+  extractor.extract(surface, &lines);
 
   // Corners where two segment ends meet; the other ends are wall ends.
   std::vector<MapPoint> points;
@@ -130,13 +150,6 @@ FeatureMap BuildFeatureMap(const OccupancyMap& map, const FeatureMapBuildParams&
     if (!known) points.push_back({v, MapPointKind::kVerticalEdge});
   }
 
-  // The feature grid: the occupancy map's origin, whole map cells per cell.
-  FeatureGrid grid;
-  grid.origin = map.origin();
-  const int block = std::max(1, static_cast<int>(std::lround(params.cell_size / res)));
-  grid.cell_size = block * res;
-  grid.width = (map.width() + block - 1) / block;
-  grid.height = (map.height() + block - 1) / block;
   grid.neighbourhood = params.neighbourhood;
   return FeatureMap(grid, std::move(lines), std::move(points));
 }

@@ -68,4 +68,14 @@ void MapFacePoints(const OccupancyMap& map, LinePointSet* points, double face_of
 FeatureMap BuildFeatureMap(const OccupancyMap& map, const FeatureMapBuildParams& params,
                            const std::vector<Eigen::Vector2d>& vertical_edges = {});
 
+// The builder's steps after the points, for points of any source (the map's
+// faces above, or scans accumulated by FeatureMapRecorder): lines by the
+// extractor, with the "map" fields resolved for points `resolution` apart;
+// corners, line ends and the given vertical edges as points; all on `grid`
+// (its neighbourhood is params.neighbourhood). Throws
+// std::invalid_argument for bad parameters or grid.
+FeatureMap BuildFeatureMapFromPoints(const LinePointSet& points, double resolution, FeatureGrid grid,
+                                     const FeatureMapBuildParams& params,
+                                     const std::vector<Eigen::Vector2d>& vertical_edges = {});
+
 }  // namespace tag_amcl
