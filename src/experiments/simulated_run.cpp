@@ -33,6 +33,8 @@ struct SimulatedRun::Impl : public SimulatorSink {
   Localizer localizer;
   std::unique_ptr<TagFrameLocalizer> tags;
   std::shared_ptr<LandmarkReweighter> landmarks;
+  std::unique_ptr<FeatureMapRecorder> recorder;
+  LinePointSet record_points;  // scratch: the update's scan points in base_link
   cv::Mat pending_omni;
   double pending_omni_t = 0.0;
   Eigen::Isometry3d camera_optical_in_base = Eigen::Isometry3d::Identity();
@@ -55,6 +57,23 @@ struct SimulatedRun::Impl : public SimulatorSink {
       camera_optical_in_base = CameraOpticalInBase();
     }
     if (options.use_landmarks) addLandmarks();
+    if (!options.record_feature_map.empty()) {
+      if (!options.use_landmarks) throw std::invalid_argument("record_feature_map needs use_landmarks");
+      recorder = std::make_unique<FeatureMapRecorder>(options.recorder);
+    }
+  }
+
+  void saveRecording() {
+    const FeatureMapRecorder& r = *recorder;
+    counts.recorded_updates = r.updates();
+    counts.recorded_landmark_sightings = r.landmarkObservations();
+    counts.recorded_surface_points = r.surfacePoints();
+    counts.recorded_landmark_clusters = r.landmarkClusters();
+    const FeatureMap recorded = r.build(options.feature_map);
+    counts.recorded_lines = recorded.lines().size();
+    counts.recorded_points = recorded.points().size();
+    for (const MapPoint& p : recorded.points()) counts.recorded_edge_points += p.kind == MapPointKind::kVerticalEdge;
+    SaveFeatureMap(recorded, options.record_feature_map);
   }
 
   void addLandmarks() {
@@ -221,6 +240,11 @@ struct SimulatedRun::Impl : public SimulatorSink {
       row.heading_hint = update.heading_hint_applied;
       if (update.reweighted > 0) ++counts.landmark_reweighted;
       if (update.heading_hint_applied) ++counts.heading_hints;
+      // Only a tracked estimate is trusted to place what was measured.
+      if (recorder && l.stamp == t && row.state == LocalizationState::kTracking && row.has_estimate) {
+        ScanToLinePoints(scan, options.landmarks.extractor.scan, &record_points);
+        recorder->add(row.estimate, record_points, landmarks->lastObservation().points);
+      }
     }
     if (on_row && *on_row) (*on_row)(row);
   }
@@ -238,6 +262,7 @@ void SimulatedRun::run(const std::function<void(const RunRow&)>& on_row) {
   impl_->on_row = &on_row;
   impl_->simulator.runUntil(impl_->simulator.endTime(), impl_.get());
   impl_->on_row = nullptr;
+  if (impl_->recorder) impl_->saveRecording();
 }
 
 const Scenario& SimulatedRun::scenario() const { return impl_->scenario; }

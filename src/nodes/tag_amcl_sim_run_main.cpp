@@ -33,6 +33,7 @@ void Usage() {
          "         [--method proposed|classic|tracking] [--tag-params TAG.yaml] [--tag-map TAGS.yaml]\n"
          "         [--seed N] [--filter-seed N] [--duration S] [--camera-rate HZ] [--set key=value]...\n"
          "         [--landmarks PLUGIN.yaml|default] [--save-feature-map FEATURES.yaml]\n"
+         "         [--record-feature-map RECORDED.yaml]\n"
          "proposed: starts UNINITIALIZED and is seeded by dual tags; classic: uniform global\n"
          "localization at the first scan, LiDAR only; tracking: starts at the true pose.\n"
          "NODE.yaml holds tag_amcl_node parameters, TAG.yaml tag_localizer_node parameters\n"
@@ -42,7 +43,9 @@ void Usage() {
          "measurement_plugins (config/landmarks.yaml), or 'default'; --set landmarks.KEY=VALUE\n"
          "overrides one (e.g. landmarks.heading_correction=false). The feature map is built from\n"
          "the world (with its vertical edges) unless landmarks.feature_map_file is set; the\n"
-         "omnicamera comes from the scenario.\n";
+         "omnicamera comes from the scenario. --record-feature-map records one by driving: the\n"
+         "scans' points and the point landmarks placed by the estimate while TRACKING, built with\n"
+         "the same cell_size/face_offset keys and saved at the end.\n";
 }
 
 // The landmark plugin's keys from --landmarks: a flat mapping of them, or a
@@ -91,7 +94,7 @@ std::string Csv(const std::string& text) {
 
 int main(int argc, char** argv) {
   std::string scenario_path, params_path, tag_params_path, tag_map_path, output_path, method = "proposed";
-  std::string landmarks_source, save_feature_map;
+  std::string landmarks_source, save_feature_map, record_feature_map;
   std::vector<std::string> overrides, landmark_overrides;
   long long seed = -1, filter_seed = -1;
   double duration = -1.0, camera_rate = -1.0;
@@ -120,6 +123,7 @@ int main(int argc, char** argv) {
       else overrides.push_back(kv);
     } else if (arg == "--landmarks") landmarks_source = next("--landmarks");
     else if (arg == "--save-feature-map") save_feature_map = next("--save-feature-map");
+    else if (arg == "--record-feature-map") record_feature_map = next("--record-feature-map");
     else if (arg == "-h" || arg == "--help") {
       Usage();
       return 0;
@@ -173,6 +177,9 @@ int main(int argc, char** argv) {
       errors.push_back("--set landmarks." + landmark_overrides.front() + " needs --landmarks");
     }
     if (landmarks_source.empty() && !save_feature_map.empty()) errors.push_back("--save-feature-map needs --landmarks");
+    if (landmarks_source.empty() && !record_feature_map.empty()) {
+      errors.push_back("--record-feature-map needs --landmarks");
+    }
     if (!landmarks_source.empty()) {
       char scratch[] = "/tmp/tag_amcl_sim_run_XXXXXX";
       if (!mkdtemp(scratch)) throw std::runtime_error("cannot create a scratch directory in /tmp");
@@ -199,6 +206,7 @@ int main(int argc, char** argv) {
       options.feature_map = lp.feature_map;
       options.feature_map_file = lp.feature_map_file;
       options.save_feature_map = save_feature_map.empty() ? lp.save_feature_map : save_feature_map;
+      options.record_feature_map = record_feature_map;
     }
     if (!errors.empty()) {
       std::string all;
@@ -249,6 +257,13 @@ int main(int argc, char** argv) {
                   c.omni_frames ? 1e3 * c.omni_frame_seconds / c.omni_frames : 0.0, c.landmark_reweighted,
                   c.filter_updates, c.heading_hints, c.filter_updates ? 1e3 * c.landmark_seconds / c.filter_updates : 0.0,
                   c.filter_updates ? 1e3 * c.filter_update_seconds / c.filter_updates : 0.0);
+    }
+    if (!options.record_feature_map.empty()) {
+      std::printf("tag_amcl_sim_run: recorded feature map %s: %d of %d updates (TRACKING), %zu surface points, "
+                  "%d landmark sightings in %zu clusters -> %zu lines, %zu points (%zu vertical edges)\n",
+                  options.record_feature_map.c_str(), c.recorded_updates, c.filter_updates,
+                  c.recorded_surface_points, c.recorded_landmark_sightings, c.recorded_landmark_clusters,
+                  c.recorded_lines, c.recorded_points, c.recorded_edge_points);
     }
   } catch (const std::exception& e) {
     std::cerr << "tag_amcl_sim_run: " << e.what() << "\n";

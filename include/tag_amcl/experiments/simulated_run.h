@@ -14,6 +14,7 @@
 
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/features/feature_map_builder.h"
+#include "tag_amcl/features/feature_map_recorder.h"
 #include "tag_amcl/features/landmark_reweighter.h"
 #include "tag_amcl/filter/localizer.h"
 #include "tag_amcl/sim/scenario.h"
@@ -43,6 +44,11 @@ struct SimulatedRunOptions {
   FeatureMapBuildParams feature_map;
   std::string feature_map_file;
   std::string save_feature_map;
+  // With use_landmarks: a feature map recorded by driving (FeatureMapRecorder)
+  // from the localizer's estimate at each filter update while it is
+  // TRACKING, built with `feature_map` and saved here when the run ends.
+  std::string record_feature_map;
+  FeatureMapRecorderParams recorder;
 };
 
 struct RunRow {
@@ -79,6 +85,10 @@ struct RunCounts {
   double landmark_seconds = 0.0;        // wall time in the reweighter per update (extraction, weighting, heading)
   double omni_frame_seconds = 0.0;      // wall time detecting the frames' edges (when each arrives)
   size_t feature_map_lines = 0, feature_map_points = 0;
+  // record_feature_map: updates recorded, what they gave, the map built.
+  int recorded_updates = 0, recorded_landmark_sightings = 0;
+  size_t recorded_surface_points = 0, recorded_landmark_clusters = 0;
+  size_t recorded_lines = 0, recorded_points = 0, recorded_edge_points = 0;
 };
 
 class SimulatedRun {
@@ -89,7 +99,10 @@ class SimulatedRun {
                const SimulatedRunOptions& options);
   ~SimulatedRun();
 
-  // Runs the whole scenario; `on_row` is called after every scan.
+  // Runs the whole scenario; `on_row` is called after every scan. With
+  // record_feature_map, saves the recorded map at the end (throws
+  // std::invalid_argument when nothing was recorded, FeatureMapError when
+  // the file cannot be written).
   void run(const std::function<void(const RunRow&)>& on_row);
 
   const Scenario& scenario() const;
