@@ -1,6 +1,8 @@
 // tag_amcl_offline: runs tag_amcl's localizer over a bag (no ROS master) and
 // writes the trajectory at every scan as CSV:
 //   stamp,x,y,yaw,sx,sy,syaw,n_particles,update_ms
+// --record-feature-map also records a feature map by driving (lines only: a
+// bag has no omnicamera) from the estimate while TRACKING.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -10,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "tag_amcl/features/feature_map_io.h"
+#include "tag_amcl/features/feature_map_recorder.h"
 #include "tag_amcl/map/map_loader.h"
 #include "tag_amcl/ros/bag_localization.h"
 #include "tag_amcl/ros/localizer_node_params.h"
@@ -21,15 +25,17 @@ void Usage() {
   std::cerr << "usage: tag_amcl_offline --bag BAG --params PARAMS.yaml [--map MAP.yaml]\n"
                "         [--output TRAJ.csv] [--initial-pose X Y YAW] [--scan-topic /scan]\n"
                "         [--start S] [--duration S] [--set key=value]...\n"
+               "         [--record-feature-map FEATURES.yaml]\n"
                "PARAMS.yaml holds tag_amcl_node parameters (amcl names); --map overrides its\n"
-               "map_file; --set overrides any key.\n";
+               "map_file; --set overrides any key. --record-feature-map records the walls\n"
+               "seen (scan points placed by the estimate while TRACKING) as a feature map.\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   tag_amcl::BagRunOptions options;
-  std::string params_path, map_path, output_path;
+  std::string params_path, map_path, output_path, record_path;
   std::vector<std::string> overrides;
   bool has_pose = false;
   double pose[3] = {0, 0, 0};
@@ -50,6 +56,7 @@ int main(int argc, char** argv) {
     else if (arg == "--start") options.start_offset = std::atof(next("--start").c_str());
     else if (arg == "--duration") options.duration = std::atof(next("--duration").c_str());
     else if (arg == "--set") overrides.push_back(next("--set"));
+    else if (arg == "--record-feature-map") record_path = next("--record-feature-map");
     else if (arg == "--initial-pose") {
       for (double& v : pose) v = std::atof(next("--initial-pose").c_str());
       has_pose = true;
@@ -100,6 +107,12 @@ int main(int argc, char** argv) {
     tag_amcl::Localizer localizer(params.localizer, map);
     localizer.setPose(params.initial_pose, params.initial_covariance);
 
+    std::unique_ptr<tag_amcl::FeatureMapRecorder> recorder;
+    tag_amcl::LinePointSet scan_points;
+    if (!record_path.empty()) {
+      recorder = std::make_unique<tag_amcl::FeatureMapRecorder>(tag_amcl::FeatureMapRecorderParams{});
+    }
+
     std::unique_ptr<std::ofstream> csv;
     if (!output_path.empty()) {
       csv = std::make_unique<std::ofstream>(output_path);
@@ -121,6 +134,10 @@ int main(int argc, char** argv) {
             last_state = localizer.state();
           }
           if (r.update.kidnap_declared) ++kidnaps;
+          if (recorder && r.update.filter_updated && localizer.state() == tag_amcl::LocalizationState::kTracking) {
+            tag_amcl::ScanToLinePoints(*r.scan, tag_amcl::ScanPointParams{}, &scan_points);
+            recorder->add(r.pose_in_map, scan_points, {});
+          }
           if (!csv) return;
           std::snprintf(line, sizeof(line), "%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%zu,%.4f\n",
                         r.stamp, r.pose_in_map.x, r.pose_in_map.y, r.pose_in_map.yaw,
@@ -137,6 +154,13 @@ int main(int argc, char** argv) {
                 localizer.particles().size(), last_spread.sigma_x, last_spread.sigma_y,
                 last_spread.sigma_yaw * 180.0 / M_PI);
     if (csv) std::printf("trajectory: %s\n", output_path.c_str());
+    if (recorder) {
+      const tag_amcl::FeatureMap recorded = recorder->build(tag_amcl::FeatureMapBuildParams{});
+      tag_amcl::SaveFeatureMap(recorded, record_path);
+      std::printf("recorded feature map %s: %d of %d updates (TRACKING), %zu surface points -> %zu lines, %zu points\n",
+                  record_path.c_str(), recorder->updates(), summary.filter_updates, recorder->surfacePoints(),
+                  recorded.lines().size(), recorded.points().size());
+    }
   } catch (const std::exception& e) {
     std::cerr << "tag_amcl_offline: " << e.what() << "\n";
     return 1;

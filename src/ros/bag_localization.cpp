@@ -87,6 +87,7 @@ BagRunSummary RunLocalizerOnBag(const BagRunOptions& options, const LocalizerNod
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     record.stamp = stamp;
     record.pose_in_map = localizer->poseAt(odom_pose);
+    record.scan = &scan;
     ++summary.scans_processed;
     if (record.update.filter_updated) ++summary.filter_updates;
     summary.cpu_seconds_in_filter += record.update_ms / 1000.0;

@@ -25,6 +25,7 @@ struct ScanRecord {
   Pose2 pose_in_map;
   ScanUpdate update;
   double update_ms = 0.0;
+  const LaserScan* scan = nullptr;  // the scan itself, valid during the callback only
 };
 
 struct BagRunSummary {
