@@ -16,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -186,6 +187,15 @@ TEST_F(RotationSeriesTest, CentreFixedAndYawChangeMatchesFileNames) {
   // regressions.
   EXPECT_LT(given.max_pair_error, 7.0 * kDeg);
   EXPECT_NEAR(given.slope, 1.0, 0.03);
+
+  // The given K with fx and fy exchanged: its fy/fx (0.9908) is what the
+  // calibration below finds (0.9907), as if the file had them swapped.
+  CameraCalibration swapped = calibration_;
+  std::swap(swapped.K(0, 0), swapped.K(1, 1));
+  const SeriesResult exchanged = Evaluate(images, swapped, tag_size_, false);
+  std::printf("rotation series, the given K with fx and fy exchanged: max |yaw change error| %.2f deg, slope %.4f, "
+              "worst reprojection %.2f px\n",
+              exchanged.max_pair_error / kDeg, exchanged.slope, exchanged.max_reprojection);
 
   // The same views with K calibrated from them (Zhang: only that the tag is
   // a 0.065 m square in every view, never the file-name angles; no
