@@ -19,7 +19,7 @@ max_hamming: 0             # corrected bits accepted (0: none; 36h11 has 11-bit 
 min_decision_margin: 20.0
 # Corners refined by aligning each decoded tag's pattern to the image
 # (tags/tag_corner_refiner.h): 6x closer to the truth than libapriltag's
-# on rendered frames, half the range error at 5 m, 0.3-0.45 ms per tag.
+# on rendered frames, half the range error at 5 m, 0.2-0.3 ms per tag.
 # A refused alignment keeps libapriltag's corners.
 refine_corners: true
 refine_min_edge_px: 12.0       # px, smaller tags are not refined
