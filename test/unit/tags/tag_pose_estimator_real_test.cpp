@@ -16,6 +16,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <array>
+#include <random>
 #include <utility>
 #include <cmath>
 #include <cstdio>
@@ -78,6 +80,10 @@ struct SeriesResult {
   double max_pair_error = 0.0;     // rad, yaw change vs file-name difference over all pairs
   double slope = 0.0;              // least squares, estimated against file-name yaw
   double max_reprojection = 0.0;   // px
+  // The geometry the estimates imply, for synthesising ideal views.
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitY();  // of the turn, camera frame
+  Eigen::Vector3d mean_centre = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d reference_rotation = Eigen::Matrix3d::Identity();  // the 0 deg view's
 };
 
 SeriesResult Evaluate(std::vector<SeriesImage> images, const CameraCalibration& calibration, double tag_size,
@@ -144,7 +150,45 @@ SeriesResult Evaluate(std::vector<SeriesImage> images, const CameraCalibration& 
     sxx += x * x;
   }
   result.slope = sxy / sxx;
+  result.axis = axis;
+  result.mean_centre = mean_centre;
+  result.reference_rotation = reference.tag_in_camera.linear();
   return result;
+}
+
+// What the 1 deg goal asks of the corners. Ideal views of the series as the
+// estimates under `calibration` describe it (one fixed centre, one turn
+// axis), turned by exactly the file-name angles, their corners projected
+// through `calibration` and perturbed by Gaussian noise of `sigma_px` per
+// coordinate; each draw goes through the estimator and the same evaluation,
+// whose worst pair over the 105 is collected.
+std::vector<double> WorstPairUnderCornerNoise(std::vector<SeriesImage> images, const CameraCalibration& calibration,
+                                              const SeriesResult& geometry, double tag_size, double sigma_px,
+                                              int draws) {
+  const double h = tag_size / 2.0;
+  // Our tag frame (z out of the face), detection corner order.
+  const std::array<Eigen::Vector3d, 4> corners = {Eigen::Vector3d(-h, -h, 0), Eigen::Vector3d(h, -h, 0),
+                                                  Eigen::Vector3d(h, h, 0), Eigen::Vector3d(-h, h, 0)};
+  std::vector<std::array<Eigen::Vector2d, 4>> ideal(images.size());
+  for (size_t i = 0; i < images.size(); ++i) {
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(images[i].angle_deg * kDeg, geometry.axis).toRotationMatrix() * geometry.reference_rotation;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d p = calibration.K * (r * corners[k] + geometry.mean_centre);
+      ideal[i][k] = p.head<2>() / p.z();
+    }
+  }
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, sigma_px);
+  std::vector<double> worst;
+  for (int d = 0; d < draws; ++d) {
+    for (size_t i = 0; i < images.size(); ++i) {
+      for (int k = 0; k < 4; ++k) images[i].detection.corners[k] = ideal[i][k] + Eigen::Vector2d(noise(rng), noise(rng));
+    }
+    worst.push_back(Evaluate(images, calibration, tag_size, false).max_pair_error);
+  }
+  std::sort(worst.begin(), worst.end());
+  return worst;
 }
 
 TEST_F(RotationSeriesTest, CentreFixedAndYawChangeMatchesFileNames) {
@@ -234,6 +278,35 @@ TEST_F(RotationSeriesTest, CentreFixedAndYawChangeMatchesFileNames) {
   // poorly constrained K can tell apart.
   EXPECT_LT(self.max_reprojection, 0.5 * given.max_reprojection);
   EXPECT_LT(self.max_pair_error, 0.5 * given.max_pair_error);
+
+  // How well the corners agree with a square under that K: the calibration's
+  // residual per coordinate, over its degrees of freedom (8 coordinates per
+  // view; 6 pose parameters per view and 4 of K fitted).
+  const int dof = static_cast<int>(8 * images.size() - 6 * images.size() - 4);
+  const double corner_sigma = rms * std::sqrt(4.0 * images.size() / dof);
+  // The estimator is exact on ideal views of the series...
+  const std::vector<double> exact = WorstPairUnderCornerNoise(images, calibrated, self, tag_size_, 0.0, 1);
+  std::printf("ideal views (exact angles, one centre, one axis), no corner noise: worst pair %.4f deg\n",
+              exact[0] / kDeg);
+  EXPECT_LT(exact[0], 0.01 * kDeg);
+  // ...and with the corner noise these images show, a perfect estimator with
+  // the right K and exact angles would miss 1 deg on some pair in a good
+  // part of the draws: the goal is at the data's own noise floor.
+  const int draws = 200;
+  for (const double sigma : {0.5 * corner_sigma, corner_sigma}) {
+    const std::vector<double> worst = WorstPairUnderCornerNoise(images, calibrated, self, tag_size_, sigma, draws);
+    const double within = std::count_if(worst.begin(), worst.end(), [](double w) { return w <= kDeg; }) /
+                          static_cast<double>(draws);
+    std::printf("ideal views, corner noise %.3f px per coordinate (%s): worst pair median %.2f deg, p95 %.2f deg, "
+                "within 1 deg in %.0f%% of %d draws\n",
+                sigma, sigma == corner_sigma ? "the calibration's residual" : "half of it", worst[draws / 2] / kDeg,
+                worst[draws * 95 / 100] / kDeg, 100.0 * within, draws);
+    if (sigma == corner_sigma) {
+      EXPECT_GT(corner_sigma, 0.1);  // px: the images' corners are not better than this
+      EXPECT_GT(worst[draws / 2], 0.8 * kDeg);
+      EXPECT_LT(within, 0.75);
+    }
+  }
 }
 
 }  // namespace
