@@ -13,8 +13,10 @@
 // tools/fit_tag_noise.py fits the model to it.
 //
 // With --rotation-series DIR (../shared/data/apriltag/rotation_series) it
-// also writes the real photos' tag poses (centre, rotation, incidence) for
-// the tool's check of the model against real images.
+// also writes the real photos' tag poses (centre, rotation, incidence) and
+// refined corners, for the tool's check of the model against real images
+// and for tools/rotation_series_rig_fit.py; without --scenario and --output
+// it writes only those.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -48,6 +50,7 @@ void Usage() {
                "         [--ranges R1,R2,...] [--incidences-deg A1,A2,...] [--repetitions N]\n"
                "         [--seed N] [--quad-decimate F] [--quad-sigma S] [--tag-size M]\n"
                "         [--rotation-series DIR --rotation-output POSES.csv]\n"
+               "       tag_amcl_tag_noise_fit --rotation-series DIR --rotation-output POSES.csv\n"
                "Defaults: ranges 1..5 m in 0.5 m steps, incidences 0..60 deg in 10 deg steps,\n"
                "10 repetitions, seed 1, the detector's defaults (AprilTagDetectorParams), tag 0.16 m.\n";
 }
@@ -77,7 +80,8 @@ void WriteRotationSeries(const std::string& dir, const std::string& output) {
   const tag_amcl::TagPoseEstimator estimator(calibration);
   std::ofstream csv(output);
   if (!csv) throw std::runtime_error("cannot write " + output);
-  csv << "angle_deg,x,y,z,r0,r1,r2,r3,r4,r5,r6,r7,r8,incidence_deg,reprojection_px,fx,tag_size\n";
+  csv << "angle_deg,x,y,z,r0,r1,r2,r3,r4,r5,r6,r7,r8,incidence_deg,reprojection_px,fx,tag_size,"
+         "u0,v0,u1,v1,u2,v2,u3,v3\n";
   for (const YAML::Node& file : info["files"]) {
     const std::string name = file.as<std::string>();
     const cv::Mat gray = cv::imread(dir + "/" + name, cv::IMREAD_GRAYSCALE);
@@ -102,9 +106,14 @@ void WriteRotationSeries(const std::string& dir, const std::string& output) {
         csv << buf;
       }
     }
-    std::snprintf(buf, sizeof(buf), ",%.3f,%.4f,%.6f,%.4f\n", incidence * 180.0 / M_PI, reprojection,
+    std::snprintf(buf, sizeof(buf), ",%.3f,%.4f,%.6f,%.4f", incidence * 180.0 / M_PI, reprojection,
                   calibration.K(0, 0), tag_size);
     csv << buf;
+    for (const Eigen::Vector2d& c : detections[0].corners) {  // refined, libapriltag's order
+      std::snprintf(buf, sizeof(buf), ",%.4f,%.4f", c.x(), c.y());
+      csv << buf;
+    }
+    csv << "\n";
   }
   std::printf("rotation series: %zu images, poses in %s\n", info["files"].size(), output.c_str());
 }
@@ -148,6 +157,16 @@ int main(int argc, char** argv) {
       Usage();
       return 2;
     }
+  }
+  const bool rotation_only = scenario_path.empty() && output.empty() && !rotation_dir.empty();
+  if (rotation_only && !rotation_output.empty()) {
+    try {
+      WriteRotationSeries(rotation_dir, rotation_output);
+    } catch (const std::exception& e) {
+      std::cerr << "tag_amcl_tag_noise_fit: " << e.what() << "\n";
+      return 1;
+    }
+    return 0;
   }
   if (scenario_path.empty() || output.empty() || repetitions < 1 || ranges.empty() || incidences_deg.empty() ||
       rotation_dir.empty() != rotation_output.empty()) {
