@@ -55,7 +55,7 @@ sensors:
     time_offset: 0.013
     encoding: mono8
     noise_sigma: 2.0
-    tag_supersampling: 4
+    tag_supersampling: 8
     edge_samples: 3
     motion_blur: {exposure: 0.0, samples: 4}
   omnicam:      # camera under a hyperbolic mirror, looking up

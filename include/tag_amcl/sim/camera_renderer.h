@@ -30,7 +30,10 @@ namespace tag_amcl {
 
 struct CameraRenderParams {
   std::string encoding = "mono8";  // mono8 | bgr8 (sensor_msgs/Image encodings)
-  int tag_supersampling = 4;       // n x n samples in a tag pixel across an edge
+  // n x n samples in a tag pixel across an edge (sheared grid: an edge
+  // parallel to the pixel grid is placed to 1/n^2 px). 4 left far tags'
+  // range with a pixel-phase error of ~0.02 px (docs/tag_accuracy.md).
+  int tag_supersampling = 8;
   SceneRenderParams scene;         // walls and floor (edge_samples, threshold)
   float tag_white = 235.0f;        // albedo of the printed white (0..255)
   float tag_black = 22.0f;         // albedo of the printed black
