@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 namespace {
@@ -50,11 +51,7 @@ std::vector<std::string> ValidateFeatureGrid(const FeatureGrid& g, const std::st
 FeatureMap::FeatureMap(const FeatureGrid& grid, std::vector<LineSegment> lines, std::vector<MapPoint> points)
     : grid_(grid), lines_(std::move(lines)), points_(std::move(points)) {
   const std::vector<std::string> errors = ValidateFeatureGrid(grid);
-  if (!errors.empty()) {
-    std::string all;
-    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   cos_ = std::cos(grid_.origin.yaw);
   sin_ = std::sin(grid_.origin.yaw);
   inv_cell_ = 1.0 / grid_.cell_size;

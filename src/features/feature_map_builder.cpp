@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 namespace {
@@ -26,14 +27,6 @@ bool Intersect(const LineSegment& a, const LineSegment& b, Eigen::Vector2d* p) {
   p->x() = (a.c * std::sin(b.alpha) - b.c * std::sin(a.alpha)) / det;
   p->y() = (b.c * std::cos(a.alpha) - a.c * std::cos(b.alpha)) / det;
   return true;
-}
-
-// One message with every validation error; nothing when there is none.
-void ThrowIfAny(const std::vector<std::string>& errors) {
-  if (errors.empty()) return;
-  std::string all;
-  for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-  throw std::invalid_argument(all);
 }
 
 }  // namespace
@@ -90,7 +83,7 @@ FeatureMap BuildFeatureMap(const OccupancyMap& map, const FeatureMapBuildParams&
                            const std::vector<Eigen::Vector2d>& vertical_edges) {
   std::vector<std::string> errors = ValidateFeatureMapBuildParams(params);
   if (map.empty()) errors.push_back("feature_map: the occupancy map is empty");
-  ThrowIfAny(errors);
+  ThrowIfInvalid("", errors);
   const double res = map.resolution();
   LinePointSet faces;
   MapFacePoints(map, &faces, params.face_offset);
@@ -109,7 +102,7 @@ FeatureMap BuildFeatureMapFromPoints(const LinePointSet& surface, double resolut
                                      const std::vector<Eigen::Vector2d>& vertical_edges) {
   std::vector<std::string> errors = ValidateFeatureMapBuildParams(params);
   if (!(resolution > 0.0)) errors.push_back("feature_map: resolution (" + FormatNumber(resolution) + ") must be > 0");
-  ThrowIfAny(errors);
+  ThrowIfInvalid("", errors);
   HoughLineExtractor extractor(ResolveLineParams(params.lines, resolution));
   std::vector<LineSegment> lines;
   extractor.extract(surface, &lines);

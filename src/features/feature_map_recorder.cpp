@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 
@@ -27,11 +28,7 @@ std::vector<std::string> ValidateFeatureMapRecorderParams(const FeatureMapRecord
 
 FeatureMapRecorder::FeatureMapRecorder(const FeatureMapRecorderParams& params) : params_(params) {
   const std::vector<std::string> errors = ValidateFeatureMapRecorderParams(params);
-  if (!errors.empty()) {
-    std::string all;
-    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
 }
 
 void FeatureMapRecorder::add(const Pose2& base_in_map, const LinePointSet& points_in_base,

@@ -11,6 +11,7 @@
 
 #include "tag_amcl/common/format_number.h"
 #include "tag_amcl/features/line_fit.h"
+#include "tag_amcl/common/validation.h"
 
 // x86-64 with GCC: the arithmetic loops below also get an AVX2 version,
 // chosen at load time on a CPU that has it (the build stays baseline
@@ -62,11 +63,7 @@ std::vector<std::string> ValidateHoughLineExtractorParams(const HoughLineExtract
 
 HoughLineExtractor::HoughLineExtractor(const HoughLineExtractorParams& params) : params_(params) {
   const std::vector<std::string> errors = ValidateHoughLineExtractorParams(params);
-  if (!errors.empty()) {
-    std::string all;
-    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   n_theta_ = static_cast<int>(std::ceil(2.0 * M_PI / params_.angle_resolution));
   half_facing_ = std::acos(params_.min_facing_cos);
   cos_.resize(n_theta_);

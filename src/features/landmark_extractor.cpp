@@ -1,4 +1,5 @@
 #include "tag_amcl/features/landmark_extractor.h"
+#include "tag_amcl/common/validation.h"
 
 #include <stdexcept>
 
@@ -15,11 +16,7 @@ LandmarkExtractor::LandmarkExtractor(const LandmarkExtractorParams& params, cons
                                      const Pose2& omnicam_in_base)
     : params_(params), line_extractor_(params.lines) {
   const std::vector<std::string> errors = ValidateLandmarkExtractorParams(params);
-  if (!errors.empty()) {
-    std::string all;
-    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   if (model) edge_detector_ = std::make_unique<VerticalEdgeDetector>(params.edges, *model, omnicam_in_base);
 }
 

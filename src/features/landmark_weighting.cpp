@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 // x86-64 with GCC: the arithmetic loops below also get an AVX2 version,
 // chosen at load time on a CPU that has it (the build stays baseline
@@ -173,11 +174,7 @@ std::vector<std::string> ValidateLandmarkWeightingParams(const LandmarkWeighting
 LandmarkWeighting::LandmarkWeighting(const LandmarkWeightingParams& params, const FeatureMap& map)
     : params_(params), map_(map) {
   const std::vector<std::string> errors = ValidateLandmarkWeightingParams(params);
-  if (!errors.empty()) {
-    std::string all;
-    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
 }
 
 int LandmarkWeighting::prepare(const LandmarkObservation& observation) {

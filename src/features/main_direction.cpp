@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 namespace {
@@ -53,11 +54,7 @@ std::vector<std::string> ValidateMainDirectionParams(const MainDirectionParams& 
 MainDirectionEstimator::MainDirectionEstimator(const MainDirectionParams& params, const FeatureMap& map)
     : params_(params), map_(map) {
   const std::vector<std::string> errors = ValidateMainDirectionParams(params);
-  if (!errors.empty()) {
-    std::string all;
-    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   n_bins_ = std::max(8, static_cast<int>(std::lround(params_.period / params_.bin_size)));
   scan_hist_.assign(n_bins_, 0.0);
   map_hist_.assign(n_bins_, 0.0);

@@ -8,6 +8,7 @@
 
 #include "tag_amcl/common/angles.h"
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 std::vector<std::string> ValidateVerticalEdgeDetectorParams(const VerticalEdgeDetectorParams& p,
@@ -47,11 +48,7 @@ VerticalEdgeDetector::VerticalEdgeDetector(const VerticalEdgeDetectorParams& par
                                            const OmniCameraModel& model, const Pose2& omnicam_in_base)
     : params_(params), calibration_(model.calibration()), omnicam_in_base_(omnicam_in_base) {
   std::vector<std::string> errors = ValidateVerticalEdgeDetectorParams(params);
-  if (!errors.empty()) {
-    std::string all;
-    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   const OmniCameraCalibration& c = calibration_;
   const double r_lo = c.r_min + params_.annulus_margin, r_hi = c.r_max - params_.annulus_margin;
   if (!(r_lo < r_hi)) {

@@ -1,6 +1,7 @@
 #include "tag_amcl/filter/localizer.h"
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -35,11 +36,7 @@ namespace {
 
 const LocalizerParams& Validated(const LocalizerParams& params) {
   const std::vector<std::string> errors = ValidateLocalizerParams(params);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   return params;
 }
 

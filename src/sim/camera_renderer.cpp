@@ -9,6 +9,7 @@
 #include "tag_amcl/sim/fast_gaussian.h"
 #include "tag_amcl/sim/pose3.h"
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 namespace {
@@ -52,11 +53,7 @@ CameraRenderer::CameraRenderer(const CameraRenderParams& params, const CameraCal
       world_(world) {
   std::vector<std::string> errors = ValidateCameraRenderParams(params_);
   for (const std::string& e : ValidateCameraCalibration(calibration_)) errors.push_back("calibration: " + e);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   channels_ = params_.encoding == "bgr8" ? 3 : 1;
   const int w = model_.width(), h = model_.height();
   corner_rays_.resize(static_cast<size_t>(w + 1) * (h + 1));

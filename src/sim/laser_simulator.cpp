@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 
@@ -44,11 +45,7 @@ std::vector<std::string> ValidateLaserSimParams(const LaserSimParams& p) {
 
 LaserSimulator::LaserSimulator(const LaserSimParams& params, const World& world) : params_(params) {
   const std::vector<std::string> errors = ValidateLaserSimParams(params_);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   upside_down_ = std::fabs(NormalizeAngle(params_.laser_in_base.roll)) > M_PI / 2;
   laser_in_base_ = Pose2(params_.laser_in_base.x, params_.laser_in_base.y, params_.laser_in_base.yaw);
   if (params_.no_return == "inf") no_return_value_ = std::numeric_limits<float>::infinity();

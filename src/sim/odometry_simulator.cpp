@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 
@@ -41,11 +42,7 @@ std::vector<std::string> ValidateOdometrySimParams(const OdometrySimParams& p) {
 
 OdometrySimulator::OdometrySimulator(const OdometrySimParams& params) : params_(params) {
   const std::vector<std::string> errors = ValidateOdometrySimParams(params_);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   // Wheel k at bearing g rolls along (-sin g, cos g): its rim moves by the
   // body velocity projected on that direction plus L * w.
   for (int k = 0; k < 3; ++k) {

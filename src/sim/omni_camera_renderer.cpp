@@ -7,6 +7,7 @@
 
 #include "tag_amcl/sim/fast_gaussian.h"
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 namespace {
@@ -32,11 +33,7 @@ OmniCameraRenderer::OmniCameraRenderer(const OmniCameraRenderParams& params,
                                        const Eigen::Isometry3d& omnicam_in_base, const World& world)
     : params_(params), model_(calibration), omnicam_in_base_(omnicam_in_base) {
   const std::vector<std::string> errors = ValidateOmniCameraRenderParams(params_);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   channels_ = params_.encoding == "bgr8" ? 3 : 1;
   const int w = calibration.width, h = calibration.height;
   region_.resize(static_cast<size_t>(w) * h);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/map/map_loader.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 
@@ -22,11 +23,7 @@ SimTime Simulator::Clock::stampOf(int64_t k) const {
 
 Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
   const std::vector<std::string> errors = ValidateScenario(scenario_);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  ThrowIfInvalid("", errors);
   world_ = std::make_unique<World>(scenario_.world, LoadMapFromYaml(scenario_.world.map_yaml));
   motion_ = RobotMotion(scenario_.makePath(), scenario_.kidnaps);
   start_ = SecondsToSimTime(scenario_.start_time);

@@ -6,6 +6,7 @@
 
 #include "tag_amcl/sim/tag_family.h"
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 
 namespace tag_amcl {
 namespace {
@@ -122,12 +123,7 @@ std::vector<std::string> ValidateWorldParams(const WorldParams& p) {
 World::World(const WorldParams& params, OccupancyMap map) : params_(params), map_(std::move(map)) {
   std::vector<std::string> errors = ValidateWorldParams(params_);
   if (map_.empty()) errors.push_back("world.map '" + params_.map_yaml + "' has no cells");
-  auto fail = [&]() {
-    std::string all;
-    for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  };
-  if (!errors.empty()) fail();
+  ThrowIfInvalid("", errors);
 
   const int w = map_.width(), h = map_.height();
   materials_.push_back({"wall", params_.wall_height, params_.wall_color, params_.wall_height,
@@ -141,7 +137,7 @@ World::World(const WorldParams& params, OccupancyMap map) : params_(params), map
   auto add_material = [&](const WorldMaterial& m) {
     if (materials_.size() >= 255) {
       errors.push_back("world: more than 254 regions and stations");
-      fail();
+      ThrowIfInvalid("", errors);
     }
     materials_.push_back(m);
     return static_cast<uint8_t>(materials_.size());
@@ -270,7 +266,7 @@ World::World(const WorldParams& params, OccupancyMap map) : params_(params), map
                        " of 81 sample points); put its face on a cell boundary");
     }
   }
-  if (!errors.empty()) fail();
+  ThrowIfInvalid("", errors);
 }
 
 std::vector<uint8_t> World::solidAbove(double z) const {

@@ -19,6 +19,16 @@
 namespace tag_amcl {
 namespace {
 
+// A map line with its normal form (alpha, c) and endpoints.
+LineSegment Segment(double alpha, double c, const Eigen::Vector2d& start, const Eigen::Vector2d& end) {
+  LineSegment l;
+  l.alpha = alpha;
+  l.c = c;
+  l.start = start;
+  l.end = end;
+  return l;
+}
+
 // A 20 m x 10 m grid with the wall y = 2 seen from below (normal +y) and a point on it.
 FeatureMap OneWallMap() {
   FeatureGrid grid;
@@ -26,11 +36,7 @@ FeatureMap OneWallMap() {
   grid.cell_size = 0.5;
   grid.width = 40;
   grid.height = 20;
-  LineSegment wall;
-  wall.alpha = M_PI / 2;
-  wall.c = 2.0;
-  wall.start = Eigen::Vector2d(0.0, 2.0);
-  wall.end = Eigen::Vector2d(10.0, 2.0);
+  const LineSegment wall = Segment(M_PI / 2, 2.0, {0.0, 2.0}, {10.0, 2.0});
   return FeatureMap(grid, {wall}, {{Eigen::Vector2d(3.0, 2.0), MapPointKind::kVerticalEdge}});
 }
 
@@ -128,15 +134,8 @@ TEST(LandmarkWeightingTest, UnexplainedFeaturesScoreAtTheGate) {
 TEST(LandmarkWeightingTest, LinesMatchOnlyTheFaceTheyAreSeenFrom) {
   // Both faces of a thin wall at y = 2 / 2.05; the robot below sees the lower face.
   FeatureGrid grid{Pose2(-5, -5, 0), 0.5, 40, 20, 1};
-  LineSegment lower, upper;
-  lower.alpha = M_PI / 2;
-  lower.c = 2.0;
-  lower.start = {0, 2};
-  lower.end = {10, 2};
-  upper.alpha = -M_PI / 2;
-  upper.c = -2.05;
-  upper.start = {10, 2.05};
-  upper.end = {0, 2.05};
+  const LineSegment lower = Segment(M_PI / 2, 2.0, {0, 2}, {10, 2});
+  const LineSegment upper = Segment(-M_PI / 2, -2.05, {10, 2.05}, {0, 2.05});
   const FeatureMap map(grid, {upper, lower}, {});
   LandmarkWeighting weighting(LandmarkWeightingParams{}, map);
   LandmarkObservation obs = Measure(Pose2(1.0, 0.5, 0.0), 0.0, 0.0, {0, 0});
@@ -223,15 +222,8 @@ TEST(LandmarkWeightingTest, TheParticleSetGetsTheSinglePoseLogLikelihoods) {
   // A 20 m x 4 m corridor: walls y = 0 (normal +y) and y = 3 (normal -y),
   // a point landmark every 0.2 m along both (two or three per cell).
   FeatureGrid grid{Pose2(0.0, -0.5, 0.0), 0.5, 40, 8, 1};
-  LineSegment lower, upper;
-  lower.alpha = M_PI / 2;
-  lower.c = 0.0;
-  lower.start = {0, 0};
-  lower.end = {20, 0};
-  upper.alpha = -M_PI / 2;
-  upper.c = -3.0;
-  upper.start = {20, 3};
-  upper.end = {0, 3};
+  const LineSegment lower = Segment(M_PI / 2, 0.0, {0, 0}, {20, 0});
+  const LineSegment upper = Segment(-M_PI / 2, -3.0, {20, 3}, {0, 3});
   std::vector<MapPoint> map_points;
   for (double x = 0.1; x < 20.0; x += 0.2) {
     map_points.push_back({Eigen::Vector2d(x, 0.0), MapPointKind::kVerticalEdge});
