@@ -225,8 +225,12 @@ struct SimulatedRun::Impl : public SimulatorSink {
     row.seed_applied = update.seed_applied;
     row.seed_outcome = update.seed_outcome;
     row.scan_fit = update.scan_fit;
+    row.scan_conflict = update.consistency.conflict();
+    row.scan_support = update.consistency.support();
     row.kidnap_declared = update.kidnap_declared;
     row.fell_back_to_global = update.fell_back_to_global;
+    row.recovered = update.recovered;
+    row.kidnap_cleared = update.kidnap_cleared;
     row.reason = localizer.transitionReason();
     if (landmarks && update.filter_updated) {
       const LandmarkUpdateStats& l = landmarks->lastUpdate();

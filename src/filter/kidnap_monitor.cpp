@@ -11,8 +11,23 @@ std::vector<std::string> ValidateKidnapMonitorParams(const KidnapMonitorParams& 
   if (p.persistence < 1) {
     errors.push_back("kidnap_persistence (" + std::to_string(p.persistence) + ") must be >= 1");
   }
+  if (!(p.persistence_distance >= 0.0) || !std::isfinite(p.persistence_distance)) {
+    errors.push_back("kidnap_persistence_distance (" + FormatNumber(p.persistence_distance) +
+                     ") must be >= 0 m");
+  }
+  if (!(p.persistence_rotation >= 0.0) || !std::isfinite(p.persistence_rotation)) {
+    errors.push_back("kidnap_persistence_rotation (" + FormatNumber(p.persistence_rotation) +
+                     ") must be >= 0 rad");
+  }
   if (!(p.kidnapped_sigma_xy > 0.0)) {
     errors.push_back("kidnapped_sigma_xy (" + FormatNumber(p.kidnapped_sigma_xy) + ") must be > 0 m");
+  }
+  if (!(p.max_scan_conflict > 0.0 && p.max_scan_conflict <= 1.0)) {
+    errors.push_back("kidnap_max_scan_conflict (" + FormatNumber(p.max_scan_conflict) +
+                     ") must be in (0, 1] (1 disables)");
+  }
+  if (!(p.min_scan_support >= 0.0 && p.min_scan_support <= 1.0)) {
+    errors.push_back("kidnap_min_scan_support (" + FormatNumber(p.min_scan_support) + ") must be in [0, 1]");
   }
   if (!(p.min_scan_fit >= 0.0 && p.min_scan_fit <= 1.0)) {
     errors.push_back("kidnap_min_scan_fit (" + FormatNumber(p.min_scan_fit) + ") must be in [0, 1]");
@@ -34,33 +49,78 @@ std::vector<std::string> ValidateKidnapMonitorParams(const KidnapMonitorParams& 
   return errors;
 }
 
+void Persistence::update(bool held, bool unknown, double travelled, double rotated) {
+  if (unknown) return;
+  if (!held) {
+    reset();
+    return;
+  }
+  ++count_;
+  distance_ += std::fabs(travelled);
+  rotation_ += std::fabs(rotated);
+}
+
 void KidnapMonitor::reset() {
-  spread_count_ = fit_count_ = ratio_count_ = 0;
+  spread_.reset();
+  conflict_.reset();
+  fit_.reset();
+  ratio_.reset();
+  clear_.reset();
   reason_.clear();
+}
+
+std::string KidnapMonitor::held() const {
+  return " for " + std::to_string(params_.persistence) + " updates and " +
+         FormatNumber(params_.persistence_distance) + " m (or " +
+         FormatNumber(params_.persistence_rotation) + " rad)";
 }
 
 bool KidnapMonitor::update(const KidnapEvidence& e) {
   if (!params_.enabled) return false;
   const double spread = std::max(e.sigma_x, e.sigma_y);
-  spread_count_ = spread > params_.kidnapped_sigma_xy ? spread_count_ + 1 : 0;
-  fit_count_ = params_.min_scan_fit > 0.0 && e.scan_fit < params_.min_scan_fit ? fit_count_ + 1 : 0;
+  spread_.update(spread > params_.kidnapped_sigma_xy, false, e.travelled, e.rotated);
+  conflict_.update(e.scan_conflict > params_.max_scan_conflict, !scanVerdict(e), e.travelled, e.rotated);
+  fit_.update(params_.min_scan_fit > 0.0 && e.scan_fit < params_.min_scan_fit, false, e.travelled, e.rotated);
   const bool ratio_on = params_.min_evidence_ratio > 0.0 && e.w_slow > 0.0;
-  ratio_count_ = ratio_on && e.w_fast / e.w_slow < params_.min_evidence_ratio ? ratio_count_ + 1 : 0;
+  ratio_.update(ratio_on && e.w_fast / e.w_slow < params_.min_evidence_ratio, false, e.travelled,
+                e.rotated);
 
-  const std::string held = " for " + std::to_string(params_.persistence) + " updates";
-  if (spread_count_ >= params_.persistence) {
+  if (reached(spread_)) {
     reason_ = "particle spread " + FormatNumber(spread) + " m > kidnapped_sigma_xy " +
-              FormatNumber(params_.kidnapped_sigma_xy) + " m" + held;
-  } else if (fit_count_ >= params_.persistence) {
+              FormatNumber(params_.kidnapped_sigma_xy) + " m" + held();
+  } else if (reached(conflict_)) {
+    reason_ = FormatNumber(100.0 * e.scan_conflict) +
+              " % of the beams that reach the map pass through mapped walls at the estimate (> " +
+              FormatNumber(100.0 * params_.max_scan_conflict) + " %)" + held();
+  } else if (reached(fit_)) {
     reason_ = "only " + FormatNumber(100.0 * e.scan_fit) + " % of the beams fit the map at the estimate (< " +
-              FormatNumber(100.0 * params_.min_scan_fit) + " %)" + held;
-  } else if (ratio_count_ >= params_.persistence) {
+              FormatNumber(100.0 * params_.min_scan_fit) + " %)" + held();
+  } else if (reached(ratio_)) {
     reason_ = "w_fast / w_slow " + FormatNumber(e.w_fast / e.w_slow) + " < kidnap_min_evidence_ratio " +
-              FormatNumber(params_.min_evidence_ratio) + held;
+              FormatNumber(params_.min_evidence_ratio) + held();
   } else {
     return false;
   }
-  spread_count_ = fit_count_ = ratio_count_ = 0;
+  const std::string reason = reason_;
+  reset();
+  reason_ = reason;
+  return true;
+}
+
+bool KidnapMonitor::cleared(const KidnapEvidence& e) {
+  const double spread = std::max(e.sigma_x, e.sigma_y);
+  const bool ratio_low = params_.min_evidence_ratio > 0.0 && e.w_slow > 0.0 &&
+                         e.w_fast / e.w_slow < params_.min_evidence_ratio;
+  const bool bad = spread > params_.kidnapped_sigma_xy ||
+                   (scanVerdict(e) && e.scan_conflict > params_.max_scan_conflict) ||
+                   (params_.min_scan_fit > 0.0 && e.scan_fit < params_.min_scan_fit) || ratio_low;
+  // The scan must say so: a scan without verdict neither clears nor resets.
+  clear_.update(!bad, params_.max_scan_conflict < 1.0 && !scanVerdict(e), e.travelled, e.rotated);
+  if (!reached(clear_)) return false;
+  reason_ = "the scan fits the map at the tracked pose again (" + FormatNumber(100.0 * e.scan_conflict) +
+            " % of the beams through mapped walls, spread " + FormatNumber(spread) + " m)" + held() +
+            ": kidnap suspicion cleared";
+  clear_.reset();
   return true;
 }
 

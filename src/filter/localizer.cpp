@@ -29,6 +29,7 @@ std::vector<std::string> ValidateLocalizerParams(const LocalizerParams& p) {
   }
   for (auto& e : ValidateTagSeedParams(p.seeding)) errors.push_back(e);
   for (auto& e : ValidateKidnapMonitorParams(p.kidnap)) errors.push_back(e);
+  for (auto& e : ValidateKidnapRecoveryParams(p.recovery)) errors.push_back(e);
   return errors;
 }
 
@@ -50,7 +51,9 @@ Localizer::Localizer(const LocalizerParams& params, std::shared_ptr<const Occupa
       motion_model_(CreateMotionModel(params.motion)),
       sensor_model_(CreateSensorModel(params.laser, *map_, field_)),
       filter_(params.filter, *map_, &rng_),
-      kidnap_monitor_(params.kidnap) {
+      kidnap_monitor_(params.kidnap),
+      // Its own stream: the tracked set's draws do not depend on the recovery.
+      recovery_(params.recovery, *map_, params.random_seed ^ 0x9e3779b97f4a7c15ULL) {
   beam_selection_ = params.laser.beams;
   beam_selection_.keep_max_range = sensor_model_->usesMaxRangeReadings();
 }
@@ -69,6 +72,7 @@ void Localizer::setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covaria
                      std::sqrt(covariance(2, 2)) <= params_.converged_sigma_yaw;
   state_ = tight ? LocalizationState::kTracking : LocalizationState::kConverging;
   kidnap_monitor_.reset();
+  recovery_.stop();
   inconsistent_seeds_in_row_ = 0;  // they disagreed with the estimate this pose replaces
   transition_reason_ = "pose given";
 }
@@ -79,6 +83,7 @@ bool Localizer::globalLocalization() {
   resample_count_ = 0;
   state_ = LocalizationState::kGlobal;
   kidnap_monitor_.reset();
+  recovery_.stop();
   inconsistent_seeds_in_row_ = 0;
   transition_reason_ = "global localization";
   return true;
@@ -96,6 +101,7 @@ void Localizer::reset() {
   reseed_requested_ = false;
   inconsistent_seeds_in_row_ = 0;
   kidnap_monitor_.reset();
+  recovery_.stop();
   transition_reason_ = "reset";
 }
 
@@ -143,13 +149,13 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
     // A filter locked onto a wrong pose has a small spread; disagreeing tags
     // are the evidence variance cannot give.
     if (params_.kidnap.enabled && inconsistent_seeds_in_row_ >= params_.kidnap.kidnap_seed_count) {
-      state_ = LocalizationState::kKidnapped;
-      kidnapped_since_ = stamp;
-      result->kidnap_declared = true;
-      transition_reason_ = std::to_string(inconsistent_seeds_in_row_) +
+      declareKidnapped(stamp,
+                       std::to_string(inconsistent_seeds_in_row_) +
                            " tag seeds in a row disagree with the estimate (squared Mahalanobis "
                            "distance " + std::to_string(static_cast<int>(*mahalanobis2)) + " > " +
-                           std::to_string(static_cast<int>(p.seed_consistency_chi2)) + ")";
+                           std::to_string(static_cast<int>(p.seed_consistency_chi2)) + ")",
+                       result);
+      kidnapped_by_seeds_ = true;
     }
     return SeedOutcome::kInconsistent;
   }
@@ -189,6 +195,7 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
 
   bool update = false;
   bool moved = false;  // the motion model was applied (not the first scan)
+  double travelled = 0.0, rotated = 0.0;  // odometry since the last update
   if (!has_odom_reference_) {
     // First scan after (re)initialisation: anchor odometry, weigh, no motion.
     odom_at_last_update_ = odom_pose;
@@ -205,7 +212,10 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
              force_update_;
     if (update) {
       filter_.applyMotion(*motion_model_, odom_at_last_update_, odom_pose);
+      recovery_.applyMotion(*motion_model_, odom_at_last_update_, odom_pose);
       moved = true;
+      travelled = std::hypot(dx, dy);
+      rotated = da;
     }
   }
   force_update_ = false;
@@ -230,13 +240,17 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
   // resampled set describes the same belief with added sampling noise (amcl
   // takes its estimate after resampling).
   updateEstimate(odom_pose);
-  if (weighed) result.scan_fit = scanFit();
+  if (weighed) {
+    result.consistency = MeasureScanConsistency(*map_, field_, beams_, estimate_,
+                                                params_.kidnap.scan_fit_distance);
+    result.scan_fit = result.consistency.fitFraction();
+  }
   if (weighed && ++resample_count_ % params_.resample_interval == 0) {
     result.resampled = filter_.resample();
   }
   // The fallback's GLOBAL state is published once before the set narrows.
   if (!result.fell_back_to_global) updateState();
-  if (weighed) monitorKidnap(scan.stamp, &result);
+  if (weighed) monitorKidnap(scan.stamp, travelled, rotated, &result);
   return result;
 }
 
@@ -264,32 +278,60 @@ ReweightContext Localizer::reweightContext(const Pose2& odom_pose, const LaserSc
   return context;
 }
 
-double Localizer::scanFit() const {
-  int scored = 0, fit = 0;
-  for (size_t i = 0; i < beams_.size(); ++i) {
-    if (beams_.is_max_range[i]) continue;
-    double wx, wy;
-    estimate_.transformPoint(beams_.end_x[i], beams_.end_y[i], &wx, &wy);
-    ++scored;
-    if (field_.distanceAt(wx, wy) <= params_.kidnap.scan_fit_distance) ++fit;
-  }
-  return scored > 0 ? static_cast<double>(fit) / scored : 1.0;
+void Localizer::declareKidnapped(double stamp, const std::string& reason, ScanUpdate* result) {
+  state_ = LocalizationState::kKidnapped;
+  kidnapped_since_ = stamp;
+  kidnapped_by_seeds_ = false;
+  result->kidnap_declared = true;
+  transition_reason_ = reason;
+  kidnap_monitor_.reset();
+  // Keep the tracked set; search beside it (a false alarm then costs nothing).
+  if (has_estimate_) recovery_.start(estimate_);
 }
 
-void Localizer::monitorKidnap(double stamp, ScanUpdate* result) {
-  if (state_ != LocalizationState::kTracking) return;
+void Localizer::monitorKidnap(double stamp, double travelled, double rotated, ScanUpdate* result) {
+  if (state_ != LocalizationState::kTracking && state_ != LocalizationState::kKidnapped) return;
   const ParticleSpread spread = filter_.spread();
   KidnapEvidence evidence;
   evidence.sigma_x = spread.sigma_x;
   evidence.sigma_y = spread.sigma_y;
-  evidence.scan_fit = result->scan_fit;
+  evidence.scan_conflict = result->consistency.conflict();
+  evidence.scan_support = result->consistency.support();
+  evidence.scan_fit = result->consistency.fitFraction();
   evidence.w_slow = filter_.wSlow();
   evidence.w_fast = filter_.wFast();
-  if (!kidnap_monitor_.update(evidence)) return;
-  state_ = LocalizationState::kKidnapped;
-  kidnapped_since_ = stamp;
-  result->kidnap_declared = true;
-  transition_reason_ = kidnap_monitor_.reason();
+  evidence.travelled = travelled;
+  evidence.rotated = rotated;
+  if (state_ == LocalizationState::kTracking) {
+    if (kidnap_monitor_.update(evidence)) declareKidnapped(stamp, kidnap_monitor_.reason(), result);
+    return;
+  }
+  // KIDNAPPED: a recovery hypothesis that explains the scans clearly better
+  // takes over; a tracked pose that fits again ends the suspicion.
+  if (recovery_.active() &&
+      recovery_.update(sensor_model_.get(), beams_, field_, params_.kidnap.scan_fit_distance,
+                       params_.kidnap.max_scan_conflict, estimate_,
+                       result->consistency, travelled, rotated, params_.converged_sigma_xy,
+                       params_.converged_sigma_yaw)) {
+    filter_.mutableParticles() = recovery_.particles();
+    filter_.mutableParticles().normalizeWeights();
+    filter_.setParticleCeiling(0);
+    recovery_.stop();
+    updateEstimate(odom_at_last_update_);
+    state_ = LocalizationState::kTracking;
+    transition_reason_ = recovery_.reason();
+    kidnap_monitor_.reset();
+    inconsistent_seeds_in_row_ = 0;
+    result->recovered = true;
+    return;
+  }
+  if (!kidnapped_by_seeds_ && kidnap_monitor_.cleared(evidence)) {
+    recovery_.stop();
+    state_ = LocalizationState::kTracking;
+    transition_reason_ = kidnap_monitor_.reason();
+    kidnap_monitor_.reset();
+    result->kidnap_cleared = true;
+  }
 }
 
 void Localizer::updateEstimate(const Pose2& odom_pose) {

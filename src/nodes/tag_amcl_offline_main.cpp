@@ -25,17 +25,19 @@ void Usage() {
   std::cerr << "usage: tag_amcl_offline --bag BAG --params PARAMS.yaml [--map MAP.yaml]\n"
                "         [--output TRAJ.csv] [--initial-pose X Y YAW] [--scan-topic /scan]\n"
                "         [--start S] [--duration S] [--set key=value]...\n"
-               "         [--record-feature-map FEATURES.yaml]\n"
+               "         [--record-feature-map FEATURES.yaml] [--updates UPDATES.csv]\n"
                "PARAMS.yaml holds tag_amcl_node parameters (amcl names); --map overrides its\n"
                "map_file; --set overrides any key. --record-feature-map records the walls\n"
-               "seen (scan points placed by the estimate while TRACKING) as a feature map.\n";
+               "seen (scan points placed by the estimate while TRACKING) as a feature map.\n"
+               "--updates writes one row per filter update: stamp,state,fit,through,short,\n"
+               "conflict,support,sigma_x,sigma_y (the kidnap monitor's scan evidence).\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   tag_amcl::BagRunOptions options;
-  std::string params_path, map_path, output_path, record_path;
+  std::string params_path, map_path, output_path, record_path, updates_path;
   std::vector<std::string> overrides;
   bool has_pose = false;
   double pose[3] = {0, 0, 0};
@@ -57,6 +59,7 @@ int main(int argc, char** argv) {
     else if (arg == "--duration") options.duration = std::atof(next("--duration").c_str());
     else if (arg == "--set") overrides.push_back(next("--set"));
     else if (arg == "--record-feature-map") record_path = next("--record-feature-map");
+    else if (arg == "--updates") updates_path = next("--updates");
     else if (arg == "--initial-pose") {
       for (double& v : pose) v = std::atof(next("--initial-pose").c_str());
       has_pose = true;
@@ -119,12 +122,18 @@ int main(int argc, char** argv) {
       if (!*csv) throw std::runtime_error("cannot write " + output_path);
       *csv << "stamp,x,y,yaw,sx,sy,syaw,n_particles,update_ms\n";
     }
+    std::unique_ptr<std::ofstream> updates_csv;
+    if (!updates_path.empty()) {
+      updates_csv = std::make_unique<std::ofstream>(updates_path);
+      if (!*updates_csv) throw std::runtime_error("cannot write " + updates_path);
+      *updates_csv << "stamp,state,fit,through,short,conflict,support,sigma_x,sigma_y\n";
+    }
     tag_amcl::ParticleSpread last_spread;
     char line[256];
     // Every state change, as the node logs it (a replayed log shows the
     // kidnap monitor's false alarms, if any).
     tag_amcl::LocalizationState last_state = localizer.state();
-    int kidnaps = 0;
+    int kidnaps = 0, recovered = 0, cleared = 0;
     const tag_amcl::BagRunSummary summary = tag_amcl::RunLocalizerOnBag(
         options, params, &localizer, [&](const tag_amcl::ScanRecord& r) {
           last_spread = localizer.spread();
@@ -134,6 +143,15 @@ int main(int argc, char** argv) {
             last_state = localizer.state();
           }
           if (r.update.kidnap_declared) ++kidnaps;
+          if (r.update.recovered) ++recovered;
+          if (r.update.kidnap_cleared) ++cleared;
+          if (updates_csv && r.update.filter_updated) {
+            const tag_amcl::ScanConsistency& c = r.update.consistency;
+            std::snprintf(line, sizeof(line), "%.6f,%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f\n", r.stamp,
+                          tag_amcl::ToString(localizer.state()).c_str(), c.fit, c.through, c.short_of_map,
+                          c.conflict(), c.support(), last_spread.sigma_x, last_spread.sigma_y);
+            *updates_csv << line;
+          }
           if (recorder && r.update.filter_updated && localizer.state() == tag_amcl::LocalizationState::kTracking) {
             tag_amcl::ScanToLinePoints(*r.scan, tag_amcl::ScanPointParams{}, &scan_points);
             recorder->add(r.pose_in_map, scan_points, {});
@@ -149,7 +167,8 @@ int main(int argc, char** argv) {
                 summary.scans_processed, summary.scans_without_odometry);
     std::printf("filter updates: %d, time in filter: %.2f s\n", summary.filter_updates,
                 summary.cpu_seconds_in_filter);
-    std::printf("kidnaps declared: %d\n", kidnaps);
+    std::printf("kidnaps declared: %d (recovered by hypotheses %d, cleared %d)\n", kidnaps, recovered,
+                cleared);
     std::printf("final: %zu particles, sigma x %.3f m, y %.3f m, yaw %.2f deg\n",
                 localizer.particles().size(), last_spread.sigma_x, last_spread.sigma_y,
                 last_spread.sigma_yaw * 180.0 / M_PI);

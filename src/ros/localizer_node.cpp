@@ -299,7 +299,7 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   if (pending_seed_) submitPendingSeed();
   const ScanUpdate update = localizer_->processScan(odom_pose, scan);
   if (update.seed_applied) reportSeedOutcome(update);
-  if (update.filter_updated) last_scan_fit_ = update.scan_fit;
+  if (update.filter_updated) last_consistency_ = update.consistency;
   if (update.fell_back_to_global) {
     ROS_WARN("tag_amcl: %s (%zu particles)", localizer_->transitionReason().c_str(),
              localizer_->particles().size());
@@ -377,7 +377,10 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   status.last_seed_age = last_seed_stamp_.isZero() ? -1.0 : std::max(0.0, (stamp - last_seed_stamp_).toSec());
   status.update_count = localizer_->updateCount();
   status.reason = localizer_->transitionReason();
-  status.scan_fit = last_scan_fit_;
+  status.scan_fit = last_consistency_.fitFraction();
+  status.scan_conflict = last_consistency_.conflict();
+  status.scan_support = last_consistency_.support();
+  status.recovery_active = localizer_->recovery().active();
   status.inconsistent_seeds = static_cast<uint32_t>(localizer_->inconsistentSeedsInRow());
   status_publisher_.publish(status);
 }

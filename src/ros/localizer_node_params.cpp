@@ -70,12 +70,27 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   KidnapMonitorParams& k = l.kidnap;
   r->get("kidnap_detection", &k.enabled);
   r->get("kidnap_persistence", &k.persistence);
+  r->get("kidnap_persistence_distance", &k.persistence_distance);
+  r->get("kidnap_persistence_rotation", &k.persistence_rotation);
   r->get("kidnapped_sigma_xy", &k.kidnapped_sigma_xy);
+  r->get("kidnap_max_scan_conflict", &k.max_scan_conflict);
+  r->get("kidnap_min_scan_support", &k.min_scan_support);
   r->get("kidnap_min_scan_fit", &k.min_scan_fit);
   r->get("kidnap_scan_fit_distance", &k.scan_fit_distance);
   r->get("kidnap_min_evidence_ratio", &k.min_evidence_ratio);
   r->get("kidnap_seed_count", &k.kidnap_seed_count);
   r->get("kidnap_fallback_timeout", &k.kidnap_fallback_timeout);
+  // Recovery hypotheses while KIDNAPPED.
+  KidnapRecoveryParams& rc = l.recovery;
+  r->get("kidnap_recovery_particles", &rc.particles);
+  r->get("kidnap_recovery_min_particles", &rc.min_particles);
+  r->get("kidnap_recovery_local_fraction", &rc.local_fraction);
+  r->get("kidnap_recovery_local_sigma_xy", &rc.local_sigma_xy);
+  r->get("kidnap_recovery_local_sigma_yaw", &rc.local_sigma_yaw);
+  r->get("kidnap_recovery_inject_fraction", &rc.inject_fraction);
+  r->get("kidnap_recovery_switch_margin", &rc.switch_margin);
+  r->get("kidnap_recovery_switch_persistence", &rc.switch_persistence);
+  r->get("kidnap_recovery_switch_distance", &rc.switch_distance);
 
   // Tag seeds (tag_localizer_node's tag_seed).
   r->get("use_tag_seeds", &l.seeding.use_tag_seeds);

@@ -1,8 +1,9 @@
 """Reading and scoring the CSV of tag_amcl_sim_run (one row per scan).
 
 Columns: t, truth_x, truth_y, truth_yaw, has_estimate, x, y, yaw, state,
-particles, sigma_x, sigma_y, sigma_yaw, updated, seed, scan_fit,
-kidnap_declared, fell_back, reason (src/nodes/tag_amcl_sim_run_main.cpp).
+particles, sigma_x, sigma_y, sigma_yaw, updated, seed, scan_fit, scan_conflict,
+scan_support, kidnap_declared, fell_back, recovered, kidnap_cleared, reason
+(src/nodes/tag_amcl_sim_run_main.cpp).
 """
 
 import csv
@@ -16,6 +17,10 @@ COLUMNS = ("t", "truth_x", "truth_y", "truth_yaw", "has_estimate", "x", "y", "ya
 FLOATS = ("t", "truth_x", "truth_y", "truth_yaw", "x", "y", "yaw", "sigma_x", "sigma_y",
           "sigma_yaw", "scan_fit")
 INTS = ("has_estimate", "particles", "updated", "kidnap_declared", "fell_back")
+# Columns since issue 12 (scan consistency, recovery); typed when present, so
+# CSVs written before them still load.
+OPTIONAL_FLOATS = ("scan_conflict", "scan_support")
+OPTIONAL_INTS = ("recovered", "kidnap_cleared")
 # A truth step longer than this between two scans is a teleport (the robot
 # drives at most ~1 m/s, scans come at 12.5 Hz).
 TELEPORT_STEP = 0.5  # m
@@ -41,6 +46,12 @@ def load_run(path):
                         row[key] = float(raw[key])
                     for key in INTS:
                         row[key] = int(raw[key])
+                    for key in OPTIONAL_FLOATS:
+                        if raw.get(key) not in (None, ""):
+                            row[key] = float(raw[key])
+                    for key in OPTIONAL_INTS:
+                        if raw.get(key) not in (None, ""):
+                            row[key] = int(raw[key])
                 except (TypeError, ValueError) as error:
                     raise InputFileError(f"{path}:{line}: not a number ({error})") from error
                 if row["has_estimate"]:

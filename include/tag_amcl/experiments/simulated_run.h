@@ -63,8 +63,12 @@ struct RunRow {
   bool seed_applied = false;
   SeedOutcome seed_outcome = SeedOutcome::kIgnored;
   double scan_fit = 0.0;
+  double scan_conflict = 0.0;  // ScanConsistency at the estimate (filter updates only)
+  double scan_support = 0.0;
   bool kidnap_declared = false;
   bool fell_back_to_global = false;
+  bool recovered = false;      // a recovery hypothesis took over (KIDNAPPED -> TRACKING)
+  bool kidnap_cleared = false; // the tracked pose fits again (KIDNAPPED -> TRACKING)
   std::string reason;  // the localizer's transition reason
   // With use_landmarks, of this scan's filter update (zeros without one).
   int landmark_lines = 0, landmark_points = 0;

@@ -1,14 +1,23 @@
 #pragma once
 // Decides, after each filter update while TRACKING, whether the robot has
-// been kidnapped (carried away, or the filter locked onto a wrong pose).
-// Evidence, each of which must hold for `persistence` updates in a row:
+// been kidnapped (carried away, or the filter locked onto a wrong pose), and,
+// while KIDNAPPED, whether the tracked pose explains the scans again (a false
+// alarm cleared). Evidence (docs/kidnap.md says why each separates kidnap
+// from clutter):
 //   - spread: the set's sigma_x or sigma_y above kidnapped_sigma_xy (the
 //     paper's variance test: particles scatter once the scan stops fitting);
-//   - scan fit: fewer than min_scan_fit of the beams end within
-//     scan_fit_distance of an obstacle when cast from the estimate (a filter
-//     that converged on the wrong pose has a small spread: the fit sees it);
+//   - scan conflict: more than max_scan_conflict of the informative beams
+//     pass *through* walls the map has, cast from the estimate
+//     (ScanConsistency). Beams that end short of the map (people, pallets)
+//     are neutral; with fewer than min_scan_support of the beams informative
+//     the scan gives no verdict (the counts hold);
+//   - scan fit (legacy, off by default): fewer than min_scan_fit of the beams
+//     end near an obstacle. Clutter lowers it as much as a kidnap does;
 //   - evidence ratio: w_fast / w_slow below min_evidence_ratio (only with
 //     amcl's recovery averages on).
+// A condition must hold for `persistence` updates in a row *and* while the
+// robot travelled persistence_distance or turned persistence_rotation: a
+// person walking alongside does that rarely, a wrong pose always.
 // Tag seeds that disagree with the estimate (Localizer's Mahalanobis gate)
 // declare KIDNAPPED at once after kidnap_seed_count in a row; the Localizer
 // counts those, the monitor only compares.
@@ -22,26 +31,50 @@ namespace tag_amcl {
 struct KidnapMonitorParams {
   bool enabled = true;                   // ~kidnap_detection
   int persistence = 3;                   // updates a condition must hold
+  double persistence_distance = 0.5;     // m travelled while it holds ...
+  double persistence_rotation = 1.0;     // ... or rad turned
   double kidnapped_sigma_xy = 0.5;       // m
-  // Fraction of beams, 0 disables the test. 0.6: a kidnap to a place without
-  // tags in view kept a fit of 0.36-0.52 in the factory (0.35 missed it),
-  // while nominal driving never went below 0.967 in 30 simulated minutes
-  // and the real Intel and ACES logs never below 0.73 (docs/experiments.md).
-  double min_scan_fit = 0.6;
-  double scan_fit_distance = 0.25;       // m
+  // Fraction of the informative beams through mapped walls; 1 disables.
+  // Measured (docs/kidnap.md): right poses on Intel / ACES / the simulator
+  // with and without clutter stay below 0.12 at p99.9, kidnaps lie at 0.3-0.8.
+  double max_scan_conflict = 0.25;
+  double min_scan_support = 0.1;         // informative share of the scan for a verdict
+  double min_scan_fit = 0.0;             // legacy fit-fraction test, 0 disables
+  double scan_fit_distance = 0.25;       // m, "fits" for all scan tests
   double min_evidence_ratio = 0.0;       // w_fast / w_slow, 0 disables the test
   int kidnap_seed_count = 2;             // inconsistent seeds in a row
-  // s in KIDNAPPED without any tag seed before uniform global localization;
-  // <= 0: never fall back.
-  double kidnap_fallback_timeout = 10.0;
+  // s in KIDNAPPED without any tag seed or recovery before uniform global
+  // localization replaces the set; <= 0 (default): never.
+  double kidnap_fallback_timeout = 0.0;
 };
 
 std::vector<std::string> ValidateKidnapMonitorParams(const KidnapMonitorParams& params);
 
 struct KidnapEvidence {
   double sigma_x = 0.0, sigma_y = 0.0;   // m, whole-set spread after the update
-  double scan_fit = 1.0;                 // fraction of beams that fit at the estimate
+  double scan_conflict = 0.0;            // ScanConsistency::conflict() at the estimate
+  double scan_support = 1.0;             // ScanConsistency::support()
+  double scan_fit = 1.0;                 // ScanConsistency::fitFraction()
   double w_slow = 0.0, w_fast = 0.0;     // recovery averages (0 when off)
+  double travelled = 0.0;                // m of odometry since the previous update
+  double rotated = 0.0;                  // rad of odometry since the previous update
+};
+
+// Counts how long a condition has held, in updates and in motion.
+class Persistence {
+ public:
+  // held: the condition holds on this update; unknown: no verdict (hold).
+  void update(bool held, bool unknown, double travelled, double rotated);
+  bool reached(int updates, double distance, double rotation) const {
+    return count_ >= updates && (distance_ >= distance || rotation_ >= rotation);
+  }
+  int count() const { return count_; }
+  double distance() const { return distance_; }
+  void reset() { count_ = 0; distance_ = rotation_ = 0.0; }
+
+ private:
+  int count_ = 0;
+  double distance_ = 0.0, rotation_ = 0.0;
 };
 
 class KidnapMonitor {
@@ -51,15 +84,28 @@ class KidnapMonitor {
   // One filter update while TRACKING; true when the robot is now believed
   // kidnapped (reason() says why).
   bool update(const KidnapEvidence& evidence);
-  // Called when tracking (re)starts: counters back to zero.
+  // One filter update while KIDNAPPED by the scan: true once no condition
+  // has held for `persistence` updates and the persistence motion (reason()
+  // says so).
+  bool cleared(const KidnapEvidence& evidence);
+  // Called when tracking (re)starts or KIDNAPPED is declared: counters to zero.
   void reset();
 
+  // Whether the scan conflict test gives a verdict on this evidence.
+  bool scanVerdict(const KidnapEvidence& e) const {
+    return params_.max_scan_conflict < 1.0 && e.scan_support >= params_.min_scan_support;
+  }
   const std::string& reason() const { return reason_; }
   const KidnapMonitorParams& params() const { return params_; }
 
  private:
+  bool reached(const Persistence& p) const {
+    return p.reached(params_.persistence, params_.persistence_distance, params_.persistence_rotation);
+  }
+  std::string held() const;
+
   KidnapMonitorParams params_;
-  int spread_count_ = 0, fit_count_ = 0, ratio_count_ = 0;
+  Persistence spread_, conflict_, fit_, ratio_, clear_;
   std::string reason_;
 };
 

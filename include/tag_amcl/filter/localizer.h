@@ -18,10 +18,12 @@
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/filter/kidnap_monitor.h"
+#include "tag_amcl/filter/kidnap_recovery.h"
 #include "tag_amcl/filter/localization_state.h"
 #include "tag_amcl/filter/motion_model.h"
 #include "tag_amcl/filter/particle_filter.h"
 #include "tag_amcl/filter/particle_reweighter.h"
+#include "tag_amcl/filter/scan_consistency.h"
 #include "tag_amcl/filter/sensor_model.h"
 #include "tag_amcl/filter/tag_seed.h"
 #include "tag_amcl/map/likelihood_field.h"
@@ -42,6 +44,7 @@ struct LocalizerParams {
   double converged_sigma_yaw = 0.15;  // rad
   TagSeedParams seeding;
   KidnapMonitorParams kidnap;
+  KidnapRecoveryParams recovery;
 };
 
 std::vector<std::string> ValidateLocalizerParams(const LocalizerParams& params);
@@ -55,7 +58,10 @@ struct ScanUpdate {
   SeedOutcome seed_outcome = SeedOutcome::kIgnored;
   double seed_mahalanobis2 = 0.0;  // squared distance of the seed from the estimate (not when seeded)
   double scan_fit = 0.0;        // fraction of the scored beams that fit the map at the estimate
+  ScanConsistency consistency;  // the scan at the estimate (after the update)
   bool kidnap_declared = false;     // the state became KIDNAPPED on this scan
+  bool kidnap_cleared = false;      // KIDNAPPED -> TRACKING: the tracked pose fits again
+  bool recovered = false;           // KIDNAPPED -> TRACKING: a recovery hypothesis replaced the set
   bool fell_back_to_global = false; // KIDNAPPED too long without a tag seed: global localization
   int reweighted = 0;               // reweighters that added evidence on this update
   bool heading_hint_applied = false;
@@ -125,6 +131,8 @@ class Localizer {
   const LocalizerParams& params() const { return params_; }
   const OccupancyMap& map() const { return *map_; }
   const LikelihoodField& likelihoodField() const { return field_; }
+  // The recovery hypotheses that run while KIDNAPPED (empty otherwise).
+  const KidnapRecovery& recovery() const { return recovery_; }
   uint64_t updateCount() const { return update_count_; }
 
  private:
@@ -132,11 +140,11 @@ class Localizer {
   void updateState();
   SeedOutcome applySeed(const TagSeed& seed, const Pose2& odom_pose, double stamp,
                         ScanUpdate* result);
-  double scanFit() const;
   ReweightContext reweightContext(const Pose2& odom_pose, const LaserScan& scan) const;
   // The first reweighter's heading hint, if any, redraws every particle's yaw.
   bool applyHeadingHint(const ReweightContext& context);
-  void monitorKidnap(double stamp, ScanUpdate* result);
+  void monitorKidnap(double stamp, double travelled, double rotated, ScanUpdate* result);
+  void declareKidnapped(double stamp, const std::string& reason, ScanUpdate* result);
   void reweightBySeed(const Pose2& seed, const Eigen::Matrix3d& covariance);
 
   const LocalizerParams params_;
@@ -167,6 +175,8 @@ class Localizer {
 
   std::vector<std::shared_ptr<ParticleReweighter>> reweighters_;
   KidnapMonitor kidnap_monitor_;
+  KidnapRecovery recovery_;
+  bool kidnapped_by_seeds_ = false;  // the tag seeds, not the scan, declared KIDNAPPED
   double kidnapped_since_ = 0.0;  // scan stamp at which KIDNAPPED was declared
   std::string transition_reason_;
 };

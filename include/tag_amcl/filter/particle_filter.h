@@ -72,6 +72,8 @@ class ParticleFilter {
   void resetRecovery() { w_slow_ = w_fast_ = 0.0; }
   const ParticleFilterParams& params() const { return params_; }
   bool hasFreeSpace() const { return free_space_.size() > 0; }
+  // One pose uniform over the free cells (requires hasFreeSpace()).
+  Pose2 sampleFreeSpace() { return free_space_.sample(rng_); }
 
  private:
   const ParticleFilterParams params_;

@@ -94,7 +94,7 @@ class LocalizerNode {
   geometry_msgs::PoseWithCovarianceStampedConstPtr pending_seed_;
   ros::Time last_seed_stamp_;  // image stamp of the last seed handed to the localizer
   uint64_t seeds_received_ = 0;
-  double last_scan_fit_ = 0.0;
+  ScanConsistency last_consistency_;  // of the last filter update
 };
 
 }  // namespace tag_amcl

@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""False kidnap alarms against clutter on the real logs (issue 12, item 5).
+
+For each benchmark case (../shared/data/benchmark2d/<case>) and each clutter
+level, writes a cluttered copy of the bag (tools/add_scan_clutter.py), runs
+tag_amcl_offline over it with the shared amcl parameters from the true start,
+over several random seeds, in three configurations:
+
+  off      kidnap_detection: false (the plain filter, what amcl does)
+  default  today's defaults (scan-conflict test, recovery hypotheses)
+  legacy   the monitor before issue 12: kidnap_min_scan_fit 0.6, no conflict
+           test, uniform global localization 10 s after a kidnap
+
+and records the kidnaps declared and the relations error (Kümmerle et al.
+2009). Writes OUT/kidnap_clutter.csv, OUT/kidnap_clutter.png and prints a
+markdown table.
+
+    kidnap_clutter_experiment.py [--cases intel aces] [--fractions 0 0.1 ...]
+        [--seeds 0 1 2 3] [--out build/kidnap_clutter]
+"""
+
+import argparse
+import csv
+import os
+import re
+import subprocess
+import sys
+
+import yaml
+
+TOOLS = os.path.dirname(os.path.realpath(__file__))
+ROOT = os.path.dirname(TOOLS)
+sys.path.insert(0, TOOLS)
+
+from tag_amcl_tools.relations import load_relations, score  # noqa: E402
+from tag_amcl_tools.trajectory import load_trajectory  # noqa: E402
+
+DATA = os.path.join(os.path.dirname(ROOT), "shared", "data", "benchmark2d")
+CONFIGS = {
+    "off": ["kidnap_detection=false"],
+    "default": [],
+    "legacy": ["kidnap_min_scan_fit=0.6", "kidnap_max_scan_conflict=1", "kidnap_recovery_particles=0",
+               "kidnap_fallback_timeout=10", "kidnap_persistence_distance=0"],
+}
+
+
+def offline_binary():
+    workspace = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
+    return os.path.join(workspace, "devel", "lib", "tag_amcl", "tag_amcl_offline")
+
+
+def run_case(case_dir, bag, seed, config, out_csv):
+    case = yaml.safe_load(open(os.path.join(case_dir, "case.yaml")))
+    cmd = [offline_binary(), "--bag", bag, "--params", os.path.join(DATA, "params_diff.yaml"),
+           "--map", os.path.join(case_dir, case["map"]), "--output", out_csv,
+           "--initial-pose"] + [str(v) for v in case["initial_pose"]] + ["--set", f"random_seed={seed}"]
+    for kv in CONFIGS[config]:
+        cmd += ["--set", kv]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    kidnaps = int(re.search(r"kidnaps declared: (\d+)", out).group(1))
+    recovered = re.search(r"recovered by hypotheses (\d+), cleared (\d+)", out)
+    relations = load_relations(os.path.join(case_dir, case["relations"]))
+    stamps, xs, ys, yaws = load_trajectory(out_csv)
+    s = score(stamps, xs, ys, yaws, relations, max_dt=0.0005).as_dict()
+    return {"kidnaps": kidnaps, "recovered": int(recovered.group(1)) if recovered else 0,
+            "cleared": int(recovered.group(2)) if recovered else 0,
+            "trans": s["trans_mean"], "rot": s["rot_mean_deg"]}
+
+
+def cluttered_bag(case_dir, name, fraction, out_dir):
+    bag = os.path.join(case_dir, yaml.safe_load(open(os.path.join(case_dir, "case.yaml")))["bag"])
+    if fraction == 0.0:
+        return bag, 0.0
+    path = os.path.join(out_dir, f"{name}_clutter{fraction:g}.bag")
+    out = subprocess.run([sys.executable, os.path.join(TOOLS, "add_scan_clutter.py"), bag, path,
+                          "--fraction", str(fraction)], check=True, capture_output=True, text=True).stdout
+    share = float(re.search(r"([\d.]+) % of the beams shortened", out).group(1)) / 100.0
+    return path, share
+
+
+def plot(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cases = sorted({r["case"] for r in rows})
+    fig, axes = plt.subplots(2, len(cases), figsize=(5.5 * len(cases), 7), squeeze=False)
+    styles = {"off": ("k", "o", "kidnap_detection: false"), "default": ("tab:green", "s", "default (issue 12)"),
+              "legacy": ("tab:red", "^", "before: scan fit 0.6 + global fallback")}
+    for col, case in enumerate(cases):
+        for config, (color, marker, label) in styles.items():
+            sel = [r for r in rows if r["case"] == case and r["config"] == config]
+            shares = sorted({r["share"] for r in sel})
+            mean_k = [sum(r["kidnaps"] for r in sel if r["share"] == s) / max(1, sum(1 for r in sel if r["share"] == s))
+                      for s in shares]
+            mean_t = [sum(r["trans"] for r in sel if r["share"] == s) / max(1, sum(1 for r in sel if r["share"] == s))
+                      for s in shares]
+            x = [100 * s for s in shares]
+            if config != "off":
+                axes[0][col].plot(x, mean_k, color=color, marker=marker, label=label)
+            axes[1][col].plot(x, mean_t, color=color, marker=marker, label=label)
+        axes[0][col].set_title(f"{case}: KIDNAPPED declared (mean over seeds)")
+        axes[0][col].set_ylabel("kidnaps per log")
+        axes[1][col].set_title(f"{case}: relations error")
+        axes[1][col].set_ylabel("translation error, mean (m)")
+        axes[1][col].set_yscale("log")
+        for ax in axes[:, col]:
+            ax.set_xlabel("beams shortened by synthetic clutter (%)")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--cases", nargs="+", default=["intel", "aces"])
+    ap.add_argument("--fractions", nargs="+", type=float, default=[0.0, 0.1, 0.2, 0.3, 0.4])
+    ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2, 3])
+    ap.add_argument("--configs", nargs="+", default=list(CONFIGS))
+    ap.add_argument("--out", default=os.path.join(ROOT, "build", "kidnap_clutter"))
+    args = ap.parse_args(argv)
+    if not os.path.isdir(DATA):
+        print(f"kidnap_clutter_experiment: {DATA} is missing (the shared benchmark data)", file=sys.stderr)
+        return 2
+    os.makedirs(args.out, exist_ok=True)
+    rows = []
+    for name in args.cases:
+        case_dir = os.path.join(DATA, name)
+        for fraction in args.fractions:
+            bag, share = cluttered_bag(case_dir, name, fraction, args.out)
+            for config in args.configs:
+                for seed in args.seeds:
+                    r = run_case(case_dir, bag, seed, config,
+                                 os.path.join(args.out, f"{name}_{fraction:g}_{config}_{seed}.csv"))
+                    r.update(case=name, fraction=fraction, share=share, config=config, seed=seed)
+                    rows.append(r)
+                    print(f"{name} clutter {100 * share:4.1f} % {config:8s} seed {seed}: {r['kidnaps']} kidnaps "
+                          f"({r['recovered']} recovered, {r['cleared']} cleared), "
+                          f"{r['trans']:.4f} m / {r['rot']:.2f} deg", flush=True)
+            if bag.startswith(args.out):
+                os.remove(bag)
+    with open(os.path.join(args.out, "kidnap_clutter.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    plot(rows, os.path.join(args.out, "kidnap_clutter.png"))
+    print("\n| case | beams shortened | config | kidnaps (seeds) | translation error | rotation error |")
+    print("|---|---:|---|---|---:|---:|")
+    for name in args.cases:
+        for fraction in args.fractions:
+            for config in args.configs:
+                sel = [r for r in rows if r["case"] == name and r["fraction"] == fraction and r["config"] == config]
+                if not sel:
+                    continue
+                k = " ".join(str(r["kidnaps"]) for r in sel)
+                t = sum(r["trans"] for r in sel) / len(sel)
+                rot = sum(r["rot"] for r in sel) / len(sel)
+                print(f"| {name} | {100 * sel[0]['share']:.0f} % | {config} | {k} | {t:.4f} m | {rot:.2f}° |")
+    print(f"\n{os.path.join(args.out, 'kidnap_clutter.png')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
