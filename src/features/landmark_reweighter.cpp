@@ -42,6 +42,27 @@ std::vector<std::string> ValidateLandmarkReweighterParams(const LandmarkReweight
   at_least_zero("heading_sigma", p.heading_sigma);
   positive("heading_max_sigma_xy", p.heading_max_sigma_xy);
   positive("heading_max_sigma_yaw", p.heading_max_sigma_yaw);
+  positive("heading_gate", p.heading_gate);
+  if (p.heading_gate > 0.0 && !(p.heading_gate <= p.main_direction.max_offset)) {
+    errors.push_back("heading_gate (" + FormatNumber(p.heading_gate) + ") must be <= main_direction.max_offset (" +
+                     FormatNumber(p.main_direction.max_offset) + ")");
+  }
+  if (!(p.heading_max_second_peak >= 0.0 && p.heading_max_second_peak <= 1.0)) {
+    errors.push_back("heading_max_second_peak (" + FormatNumber(p.heading_max_second_peak) + ") must be in [0, 1]");
+  }
+  if (!(p.heading_min_map_clarity >= 0.0 && p.heading_min_map_clarity <= 1.0)) {
+    errors.push_back("heading_min_map_clarity (" + FormatNumber(p.heading_min_map_clarity) + ") must be in [0, 1]");
+  }
+  if (!(p.heading_mix > 0.0 && p.heading_mix <= 0.5)) {
+    errors.push_back("heading_mix (" + FormatNumber(p.heading_mix) +
+                     ") must be in (0, 0.5]: a hint nudges part of the set, never replaces its yaw");
+  }
+  if (p.heading_stand_down_after < 1) {
+    errors.push_back("heading_stand_down_after (" + FormatNumber(p.heading_stand_down_after) + ") must be >= 1");
+  }
+  if (p.heading_stand_down_updates < 0) {
+    errors.push_back("heading_stand_down_updates (" + FormatNumber(p.heading_stand_down_updates) + ") must be >= 0");
+  }
   if (p.heading_sigma > 0.0 && !(p.heading_sigma <= p.main_direction.max_offset)) {
     errors.push_back("heading_sigma (" + FormatNumber(p.heading_sigma) + ") must be <= main_direction.max_offset (" +
                      FormatNumber(p.main_direction.max_offset) + ")");
@@ -145,28 +166,62 @@ void LandmarkReweighter::observe(const ReweightContext& context) {
 
 bool LandmarkReweighter::headingHint(const ReweightContext& context, const ParticleSet& particles,
                                      HeadingHint* hint) {
+  stats_.heading_refusal = HeadingRefusal::kDisabled;
   if (!params_.heading_correction || !context.has_estimate || particles.empty() || !context.scan) return false;
   observe(context);
   const Clock::time_point start = Clock::now();
   const HeadingCorrection h = main_direction_.estimate(observation_.lines, context.estimate);
+  stats_.heading_estimate = context.estimate;
   stats_.heading_valid = h.valid;
   stats_.heading_offset = h.offset;
   stats_.heading_confidence = h.confidence;
-  bool offered = false;
-  if (h.valid) {
+  stats_.heading_second_peak = h.second_peak;
+  stats_.heading_map_clarity = h.map_clarity;
+  stats_.heading_scan_length = h.scan_length;
+  HeadingRefusal refusal = HeadingRefusal::kNone;
+  // Each gate in turn (issue 13): a heading only when it is unambiguous, the
+  // map's direction is clear, it agrees with the laser's estimate, and it
+  // has not kept disagreeing lately.
+  if (!h.valid) {
+    refusal = HeadingRefusal::kInvalid;
+  } else if (h.second_peak > params_.heading_max_second_peak) {
+    refusal = HeadingRefusal::kAmbiguous;
+  } else if (h.map_clarity < params_.heading_min_map_clarity) {
+    refusal = HeadingRefusal::kMapUnclear;
+  } else if (std::fabs(h.offset) > params_.heading_gate) {
+    refusal = HeadingRefusal::kDisagrees;
+    ++stats_.heading_disagreements;
+    if (++disagree_run_ >= params_.heading_stand_down_after) {
+      disagree_run_ = 0;
+      stand_down_left_ = params_.heading_stand_down_updates;
+      ++stats_.heading_stand_downs;
+    }
+  } else {
+    disagree_run_ = 0;
+  }
+  if (stand_down_left_ > 0) {
+    --stand_down_left_;
+    if (refusal == HeadingRefusal::kNone) refusal = HeadingRefusal::kStandingDown;
+  }
+  if (refusal == HeadingRefusal::kNone) {
     // The correlation was taken around one position and heading: only a
     // concentrated set has them. And a hint only ever tightens the yaw
     // spread: a set already narrower than heading_sigma (the laser model
     // tracking well) keeps its own.
     const ParticleSpread spread = ComputeSpread(particles);
-    if (spread.sigma_x <= params_.heading_max_sigma_xy && spread.sigma_y <= params_.heading_max_sigma_xy &&
-        spread.sigma_yaw <= params_.heading_max_sigma_yaw && spread.sigma_yaw > params_.heading_sigma) {
-      hint->yaw = NormalizeAngle(context.estimate.yaw + h.offset);
-      hint->sigma = params_.heading_sigma;
-      offered = true;
-      ++stats_.heading_hints;
+    if (!(spread.sigma_x <= params_.heading_max_sigma_xy && spread.sigma_y <= params_.heading_max_sigma_xy &&
+          spread.sigma_yaw <= params_.heading_max_sigma_yaw && spread.sigma_yaw > params_.heading_sigma)) {
+      refusal = HeadingRefusal::kSpread;
     }
   }
+  const bool offered = refusal == HeadingRefusal::kNone;
+  if (offered) {
+    hint->yaw = NormalizeAngle(context.estimate.yaw + h.offset);
+    hint->sigma = params_.heading_sigma;
+    hint->fraction = params_.heading_mix;
+    ++stats_.heading_hints;
+  }
+  stats_.heading_refusal = refusal;
   stats_.heading_offered = offered;
   stats_.heading_ms = MillisecondsSince(start);
   return offered;

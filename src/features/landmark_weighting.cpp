@@ -166,6 +166,12 @@ std::vector<std::string> ValidateLandmarkWeightingParams(const LandmarkWeighting
   if (!(p.min_line_length >= 0.0)) {
     errors.push_back(prefix + "min_line_length (" + FormatNumber(p.min_line_length) + ") must be >= 0");
   }
+  if (!(p.degenerate_ratio >= 0.0 && p.degenerate_ratio <= 1.0)) {
+    errors.push_back(prefix + "degenerate_ratio (" + FormatNumber(p.degenerate_ratio) + ") must be in [0, 1]");
+  }
+  if (!(p.degenerate_line_weight >= 0.0)) {
+    errors.push_back(prefix + "degenerate_line_weight (" + FormatNumber(p.degenerate_line_weight) + ") must be >= 0");
+  }
   if (p.max_lines < 0) errors.push_back(prefix + "max_lines (" + FormatNumber(p.max_lines) + ") must be >= 0");
   if (p.max_points < 0) errors.push_back(prefix + "max_points (" + FormatNumber(p.max_points) + ") must be >= 0");
   return errors;
@@ -188,7 +194,9 @@ int LandmarkWeighting::prepare(const LandmarkObservation& observation) {
   std::sort(order_.begin(), order_.end(), [&](int a, int b) {
     return observation.lines[a].length() > observation.lines[b].length();
   });
-  if (params_.line_weight > 0.0) {
+  direction_ratio_ = 1.0;
+  degenerate_ = false;
+  if (params_.line_weight > 0.0 || (params_.degenerate_ratio > 0.0 && params_.degenerate_line_weight > 0.0)) {
     for (size_t q = 0; q < order_.size() && static_cast<int>(q) < params_.max_lines; ++q) {
       const LineSegment& l = observation.lines[order_[q]];
       const double saa = l.var_alpha + params_.sigma_alpha * params_.sigma_alpha;
@@ -207,9 +215,37 @@ int LandmarkWeighting::prepare(const LandmarkObservation& observation) {
       m.i_ac = -sac / det;
       m.i_cc = saa / det;
       m.alpha_gate = std::sqrt(params_.gate_chi2 * saa);
-      m.log_norm = params_.line_weight * (-std::log(2.0 * M_PI) - 0.5 * std::log(det));
+      m.log_norm = -std::log(2.0 * M_PI) - 0.5 * std::log(det);  // times the weight below
+      m.weight = params_.line_weight;
+      m.length = l.length();
       lines_.push_back(m);
     }
+    // The lines' directions: sum of length n n^T, its eigenvalues.
+    double sxx = 0.0, sxy = 0.0, syy = 0.0;
+    for (const PreparedLine& m : lines_) {
+      const double nx = std::cos(m.alpha), ny = std::sin(m.alpha);
+      sxx += m.length * nx * nx;
+      sxy += m.length * nx * ny;
+      syy += m.length * ny * ny;
+    }
+    const double mean = 0.5 * (sxx + syy), diff = 0.5 * (sxx - syy);
+    const double root = std::sqrt(diff * diff + sxy * sxy);
+    const double big = mean + root, small = mean - root;
+    direction_ratio_ = big > 0.0 ? std::max(0.0, small) / big : 1.0;
+    degenerate_ = params_.degenerate_ratio > 0.0 && !lines_.empty() && direction_ratio_ < params_.degenerate_ratio;
+    if (degenerate_) {
+      // The weak direction e: eigenvector of the smaller eigenvalue.
+      const double theta = 0.5 * std::atan2(2.0 * sxy, sxx - syy);  // of the larger one
+      const double ex = -std::sin(theta), ey = std::cos(theta);
+      for (PreparedLine& m : lines_) {
+        const double along = std::cos(m.alpha) * ex + std::sin(m.alpha) * ey;
+        m.weight = params_.line_weight + (params_.degenerate_line_weight - params_.line_weight) * along * along;
+      }
+    }
+    // Lines of weight 0 are dropped (nothing to add).
+    lines_.erase(std::remove_if(lines_.begin(), lines_.end(), [](const PreparedLine& m) { return !(m.weight > 0.0); }),
+                 lines_.end());
+    for (PreparedLine& m : lines_) m.log_norm *= m.weight;
   }
   order_.clear();
   for (size_t k = 0; k < observation.points.size(); ++k) order_.push_back(static_cast<int>(k));
@@ -298,7 +334,7 @@ void LandmarkWeighting::computeLogLikelihood(const ParticleSet& particles, doubl
   const double* px = particles.x();
   const double* py = particles.y();
   const double* pyaw = particles.yaw();
-  const double half_lw = 0.5 * params_.line_weight, half_pw = 0.5 * params_.point_weight;
+  const double half_lw = 0.5, half_pw = 0.5 * params_.point_weight;
   double constant = 0.0;
   for (const PreparedLine& m : lines_) constant += m.log_norm;
   for (const PreparedPoint& m : points_) constant += m.log_norm;
@@ -347,7 +383,7 @@ void LandmarkWeighting::computeLogLikelihood(const ParticleSet& particles, doubl
             best_d2 = d2 < best_d2 ? d2 : best_d2;
           }
         }
-        sum_line[k] += best_d2;
+        sum_line[k] += m.weight * best_d2;
       }
     }
     for (const PreparedPoint& m : points_) {
@@ -412,7 +448,7 @@ double LandmarkWeighting::logLikelihood(const Pose2& pose, std::vector<FeatureAs
     a.is_line = true;
     a.measured = m.index;
     a.mahalanobis2 = lineMahalanobis2(m, pose.x, pose.y, c, s, pose.yaw, &a.map_feature);
-    a.log_likelihood = m.log_norm - 0.5 * params_.line_weight * a.mahalanobis2;
+    a.log_likelihood = m.log_norm - 0.5 * m.weight * a.mahalanobis2;
     total += a.log_likelihood;
     if (associations) associations->push_back(a);
   }

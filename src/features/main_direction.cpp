@@ -100,6 +100,9 @@ HeadingCorrection MainDirectionEstimator::estimate(const std::vector<LineSegment
     }
   }
   histogram(near_, 0.0, &map_hist_);
+  for (const LineSegment& l : near_) {
+    if (l.length() >= params_.min_line_length) result.map_length += l.length();
+  }
   double e_scan = 0.0, e_map = 0.0;
   for (int k = 0; k < n_bins_; ++k) {
     e_scan += scan_hist_[k] * scan_hist_[k];
@@ -137,6 +140,26 @@ HeadingCorrection MainDirectionEstimator::estimate(const std::vector<LineSegment
   }
   result.offset = shift * bin;
   result.confidence = correlation_[best] / std::sqrt(e_scan * e_map);
+  // The other peaks: local maxima of the correlation far enough from the best.
+  const int separation = std::max(2, static_cast<int>(std::ceil(4.0 * params_.smoothing_sigma / bin)));
+  const int n_corr = static_cast<int>(correlation_.size());
+  double second = 0.0;
+  for (int s = 0; s < n_corr; ++s) {
+    if (std::abs(s - best) < separation) continue;
+    const bool left_ok = s == 0 || correlation_[s] >= correlation_[s - 1];
+    const bool right_ok = s + 1 == n_corr || correlation_[s] >= correlation_[s + 1];
+    if (left_ok && right_ok) second = std::max(second, correlation_[s]);
+  }
+  result.second_peak = correlation_[best] > 0.0 ? second / correlation_[best] : 0.0;
+  // The map's clarity: its histogram's mass near its own peak.
+  {
+    const int peak = static_cast<int>(std::max_element(map_hist_.begin(), map_hist_.end()) - map_hist_.begin());
+    const int reach = static_cast<int>(std::ceil(3.0 * params_.smoothing_sigma / bin));
+    double near_peak = 0.0, total = 0.0;
+    for (int k = 0; k < n_bins_; ++k) total += map_hist_[k];
+    for (int d = -reach; d <= reach; ++d) near_peak += map_hist_[((peak + d) % n_bins_ + n_bins_) % n_bins_];
+    result.map_clarity = total > 0.0 ? std::min(1.0, near_peak / total) : 0.0;
+  }
   // A maximum on the window's edge is not a peak: the error is larger than searched.
   const bool interior = best > 0 && best + 1 < static_cast<int>(correlation_.size());
   result.valid = interior && result.confidence >= params_.min_confidence &&

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -247,8 +248,16 @@ bool Localizer::applyHeadingHint(const ReweightContext& context) {
         !(hint.sigma >= 0.0)) {
       continue;
     }
+    // A nudge (issue 13): a fraction of the set is redrawn around the hint,
+    // chosen at random, the rest keeps the motion model's yaw; the laser
+    // model then weighs both, so a wrong hint loses only the redrawn part.
+    const double fraction = std::clamp(std::isfinite(hint.fraction) ? hint.fraction : 0.0, 0.0,
+                                       HeadingHint::kMaxHeadingHintFraction);
+    if (!(fraction > 0.0)) continue;
     ParticleSet& set = filter_.mutableParticles();
-    for (size_t i = 0; i < set.size(); ++i) set.yaw()[i] = NormalizeAngle(hint.yaw + rng_.gaussian(hint.sigma));
+    for (size_t i = 0; i < set.size(); ++i) {
+      if (rng_.uniform() < fraction) set.yaw()[i] = NormalizeAngle(hint.yaw + rng_.gaussian(hint.sigma));
+    }
     return true;  // one heading: the first reweighter that offers it
   }
   return false;

@@ -2,7 +2,11 @@
 // writes the trajectory at every scan as CSV:
 //   stamp,x,y,yaw,sx,sy,syaw,n_particles,update_ms
 // --record-feature-map also records a feature map by driving (lines only: a
-// bag has no omnicamera) from the estimate while TRACKING.
+// bag has no omnicamera) from the estimate while TRACKING. --landmarks adds
+// the landmark plugin's core (lines only: a bag has no omnicamera; keys as
+// under the plugin's ~<name>/, --set landmarks.KEY=VALUE), --landmark-log
+// writes what it did at each filter update, --landmark-observe-only runs it
+// without letting it change the filter (diagnostics at the plain filter's poses).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -12,7 +16,13 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
+#include "tag_amcl/features/feature_map_builder.h"
 #include "tag_amcl/features/feature_map_io.h"
+#include "tag_amcl/features/landmark_reweighter.h"
+#include "tag_amcl/filter/pose_estimate.h"
+#include "tag_amcl/ros/landmark_plugin_params.h"
 #include "tag_amcl/features/feature_map_recorder.h"
 #include "tag_amcl/map/map_loader.h"
 #include "tag_amcl/ros/bag_localization.h"
@@ -26,17 +36,131 @@ void Usage() {
                "         [--output TRAJ.csv] [--initial-pose X Y YAW] [--scan-topic /scan]\n"
                "         [--start S] [--duration S] [--set key=value]...\n"
                "         [--record-feature-map FEATURES.yaml]\n"
+               "         [--landmarks PLUGIN.yaml|default] [--set landmarks.KEY=VALUE]...\n"
+               "         [--landmark-log LOG.csv] [--landmark-residuals RES.csv] [--landmark-observe-only]\n"
                "PARAMS.yaml holds tag_amcl_node parameters (amcl names); --map overrides its\n"
                "map_file; --set overrides any key. --record-feature-map records the walls\n"
                "seen (scan points placed by the estimate while TRACKING) as a feature map.\n";
 }
+
+// The landmark plugin's keys: a flat mapping, or a node parameter file whose
+// measurement_plugins names a tag_amcl/LandmarkMeasurementModel; "default": none.
+std::string WriteLandmarkKeys(const std::string& source, const std::string& scratch) {
+  YAML::Node keys(YAML::NodeType::Map);
+  if (source != "default") {
+    const YAML::Node root = YAML::LoadFile(source);
+    if (root.IsMap() && root["measurement_plugins"]) {
+      std::string name;
+      for (const YAML::Node& entry : root["measurement_plugins"]) {
+        if (entry["type"] && entry["type"].as<std::string>() == "tag_amcl/LandmarkMeasurementModel") {
+          name = entry["name"].as<std::string>();
+        }
+      }
+      if (name.empty()) throw std::runtime_error("--landmarks " + source + ": no tag_amcl/LandmarkMeasurementModel");
+      if (root[name]) keys = root[name];
+    } else if (root.IsMap()) {
+      keys = root;
+    }
+  }
+  std::ofstream out(scratch);
+  out << keys << "\n";
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + scratch);
+  return scratch;
+}
+
+double EffectiveSampleSize(const tag_amcl::ParticleSet& set) {
+  double sum = 0.0, sum2 = 0.0;
+  for (size_t i = 0; i < set.size(); ++i) {
+    sum += set.weight()[i];
+    sum2 += set.weight()[i] * set.weight()[i];
+  }
+  return sum2 > 0.0 ? sum * sum / sum2 : 0.0;
+}
+
+// The plugin's core with a per-update log; observe_only: it sees every
+// update but changes nothing (its hint is dropped, it reweights a copy).
+class LoggedLandmarks : public tag_amcl::ParticleReweighter {
+ public:
+  LoggedLandmarks(std::shared_ptr<tag_amcl::LandmarkReweighter> core, bool observe_only, std::FILE* log,
+                  std::FILE* residuals)
+      : core_(std::move(core)), observe_only_(observe_only), log_(log), residuals_(residuals) {
+    if (log_) {
+      std::fprintf(log_, "stamp,est_x,est_y,est_yaw,sx,sy,syaw,valid,offset_deg,confidence,second_peak,map_clarity,"
+                         "scan_length,refusal,offered,lines,features_used,direction_ratio,degenerate,neff_before,"
+                         "neff_after,n,lines_associated,mean_d2\n");
+    }
+    if (residuals_) std::fprintf(residuals_, "stamp,length,d_alpha,d_c,sd_alpha,sd_c,range\n");
+  }
+  bool headingHint(const tag_amcl::ReweightContext& context, const tag_amcl::ParticleSet& particles,
+                   tag_amcl::HeadingHint* hint) override {
+    spread_ = tag_amcl::ComputeSpread(particles);
+    const bool offered = core_->headingHint(context, particles, hint);
+    return offered && !observe_only_;
+  }
+  bool reweight(const tag_amcl::ReweightContext& context, tag_amcl::ParticleSet* particles) override {
+    const double neff_before = EffectiveSampleSize(*particles);
+    bool done;
+    double neff_after;
+    if (observe_only_) {
+      copy_ = *particles;
+      done = core_->reweight(context, &copy_);
+      neff_after = EffectiveSampleSize(copy_);
+    } else {
+      done = core_->reweight(context, particles);
+      neff_after = EffectiveSampleSize(*particles);
+    }
+    if (!log_) return done && !observe_only_;
+    const tag_amcl::LandmarkUpdateStats& s = core_->lastUpdate();
+    int associated = 0;
+    double d2 = 0.0;
+    if (done && context.has_estimate) {
+      core_->explain(context.estimate, &associations_);
+      const tag_amcl::LandmarkObservation& obs = core_->lastObservation();
+      for (const tag_amcl::FeatureAssociation& a : associations_) {
+        if (!a.is_line || a.map_feature < 0) continue;
+        ++associated;
+        d2 += a.mahalanobis2;
+        if (!residuals_) continue;
+        const tag_amcl::LineSegment& m = obs.lines[a.measured];
+        const tag_amcl::LineSegment& k = core_->featureMap().lines()[a.map_feature];
+        const tag_amcl::Pose2& e = context.estimate;
+        const double da = tag_amcl::NormalizeAngle(m.alpha - (k.alpha - e.yaw));
+        const double dc = m.c - (k.c - e.x * std::cos(k.alpha) - e.y * std::sin(k.alpha));
+        std::fprintf(residuals_, "%.6f,%.3f,%.6f,%.5f,%.6f,%.5f,%.3f\n", context.stamp, m.length(), da, dc,
+                     std::sqrt(m.var_alpha), std::sqrt(m.var_c), m.c);
+      }
+    }
+    std::fprintf(log_, "%.6f,%.4f,%.4f,%.5f,%.4f,%.4f,%.5f,%d,%.4f,%.4f,%.4f,%.4f,%.3f,%d,%d,%d,%d,%.4f,%d,%.1f,%.1f,%zu,%d,%.3f\n",
+                 context.stamp, s.heading_estimate.x, s.heading_estimate.y, s.heading_estimate.yaw, spread_.sigma_x,
+                 spread_.sigma_y, spread_.sigma_yaw, s.heading_valid ? 1 : 0, s.heading_offset * 180.0 / M_PI,
+                 s.heading_confidence, s.heading_second_peak, s.heading_map_clarity, s.heading_scan_length,
+                 static_cast<int>(s.heading_refusal), s.heading_offered ? 1 : 0, s.lines, s.features_used,
+                 core_->lastDirectionRatio(), core_->lastDegenerate() ? 1 : 0, neff_before, neff_after,
+                 particles->size(), associated, associated ? d2 / associated : 0.0);
+    return done && !observe_only_;
+  }
+  std::string name() const override { return core_->name(); }
+  const tag_amcl::LandmarkReweighter& core() const { return *core_; }
+
+ private:
+  std::shared_ptr<tag_amcl::LandmarkReweighter> core_;
+  bool observe_only_;
+  std::FILE* log_;
+  std::FILE* residuals_;
+  tag_amcl::ParticleSpread spread_;
+  tag_amcl::ParticleSet copy_;
+  std::vector<tag_amcl::FeatureAssociation> associations_;
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
   tag_amcl::BagRunOptions options;
   std::string params_path, map_path, output_path, record_path;
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides, landmark_overrides;
+  std::string landmarks_source, landmark_log_path, landmark_residuals_path;
+  bool observe_only = false;
   bool has_pose = false;
   double pose[3] = {0, 0, 0};
   for (int k = 1; k < argc; ++k) {
@@ -55,7 +179,15 @@ int main(int argc, char** argv) {
     else if (arg == "--scan-topic") options.scan_topic = next("--scan-topic");
     else if (arg == "--start") options.start_offset = std::atof(next("--start").c_str());
     else if (arg == "--duration") options.duration = std::atof(next("--duration").c_str());
-    else if (arg == "--set") overrides.push_back(next("--set"));
+    else if (arg == "--set") {
+      const std::string kv = next("--set");
+      if (kv.rfind("landmarks.", 0) == 0) landmark_overrides.push_back(kv.substr(10));
+      else overrides.push_back(kv);
+    }
+    else if (arg == "--landmarks") landmarks_source = next("--landmarks");
+    else if (arg == "--landmark-log") landmark_log_path = next("--landmark-log");
+    else if (arg == "--landmark-residuals") landmark_residuals_path = next("--landmark-residuals");
+    else if (arg == "--landmark-observe-only") observe_only = true;
     else if (arg == "--record-feature-map") record_path = next("--record-feature-map");
     else if (arg == "--initial-pose") {
       for (double& v : pose) v = std::atof(next("--initial-pose").c_str());
@@ -107,6 +239,52 @@ int main(int argc, char** argv) {
     tag_amcl::Localizer localizer(params.localizer, map);
     localizer.setPose(params.initial_pose, params.initial_covariance);
 
+    std::shared_ptr<LoggedLandmarks> landmarks;
+    std::FILE* landmark_log = nullptr;
+    std::FILE* landmark_residuals = nullptr;
+    if (landmarks_source.empty() && !(landmark_overrides.empty() && landmark_log_path.empty() && !observe_only)) {
+      throw std::runtime_error("--set landmarks.*, --landmark-log and --landmark-observe-only need --landmarks");
+    }
+    if (!landmarks_source.empty()) {
+      tag_amcl::YamlParamReader landmark_reader(WriteLandmarkKeys(
+          landmarks_source,
+          (output_path.empty() ? std::string("/tmp/tag_amcl_offline") : output_path) + ".landmarks.yaml"));
+      for (const std::string& kv : landmark_overrides) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos) throw std::runtime_error("--set expects landmarks.key=value, got '" + kv + "'");
+        landmark_reader.set(kv.substr(0, eq), kv.substr(eq + 1));
+      }
+      landmark_reader.set("use_omnicam", "false");  // a bag of these logs has no omnicamera
+      std::vector<std::string> landmark_errors;
+      const tag_amcl::LandmarkPluginParams lp = tag_amcl::LoadLandmarkPluginParams(&landmark_reader, &landmark_errors);
+      for (const std::string& key : landmark_reader.unusedKeys()) {
+        if (key != "omnicam_calibration" && key != "image_topic") {
+          landmark_errors.push_back("'" + key + "' is not a landmark plugin parameter");
+        }
+      }
+      if (!landmark_errors.empty()) {
+        std::string all;
+        for (const auto& e : landmark_errors) all += (all.empty() ? "" : "; ") + e;
+        throw std::runtime_error("landmarks: " + all);
+      }
+      auto features = std::make_shared<tag_amcl::FeatureMap>(
+          lp.feature_map_file.empty() ? tag_amcl::BuildFeatureMap(*map, lp.feature_map)
+                                      : tag_amcl::LoadFeatureMap(lp.feature_map_file));
+      if (!landmark_log_path.empty() && !(landmark_log = std::fopen(landmark_log_path.c_str(), "w"))) {
+        throw std::runtime_error("cannot write " + landmark_log_path);
+      }
+      if (!landmark_residuals_path.empty() &&
+          !(landmark_residuals = std::fopen(landmark_residuals_path.c_str(), "w"))) {
+        throw std::runtime_error("cannot write " + landmark_residuals_path);
+      }
+      landmarks = std::make_shared<LoggedLandmarks>(
+          std::make_shared<tag_amcl::LandmarkReweighter>(lp.reweighter, features, "landmarks"), observe_only,
+          landmark_log, landmark_residuals);
+      localizer.addReweighter(landmarks);
+      std::printf("landmarks: feature map %zu lines, %zu points%s\n", features->lines().size(),
+                  features->points().size(), observe_only ? " (observe only)" : "");
+    }
+
     std::unique_ptr<tag_amcl::FeatureMapRecorder> recorder;
     tag_amcl::LinePointSet scan_points;
     if (!record_path.empty()) {
@@ -154,6 +332,13 @@ int main(int argc, char** argv) {
                 localizer.particles().size(), last_spread.sigma_x, last_spread.sigma_y,
                 last_spread.sigma_yaw * 180.0 / M_PI);
     if (csv) std::printf("trajectory: %s\n", output_path.c_str());
+    if (landmarks) {
+      const tag_amcl::LandmarkUpdateStats& s = landmarks->core().lastUpdate();
+      std::printf("landmarks: %d updates, %d reweighted, %d heading hints, %d disagreements, %d stand-downs\n",
+                  s.updates, s.reweighted_updates, s.heading_hints, s.heading_disagreements, s.heading_stand_downs);
+    }
+    if (landmark_log) std::fclose(landmark_log);
+    if (landmark_residuals) std::fclose(landmark_residuals);
     if (recorder) {
       const tag_amcl::FeatureMap recorded = recorder->build(tag_amcl::FeatureMapBuildParams{});
       tag_amcl::SaveFeatureMap(recorded, record_path);

@@ -24,6 +24,12 @@ LandmarkPluginParams LoadLandmarkPluginParams(ParamReader* r, std::vector<std::s
   r->get("heading_sigma", &lr.heading_sigma);
   r->get("heading_max_sigma_xy", &lr.heading_max_sigma_xy);
   r->get("heading_max_sigma_yaw", &lr.heading_max_sigma_yaw);
+  r->get("heading_gate", &lr.heading_gate);
+  r->get("heading_max_second_peak", &lr.heading_max_second_peak);
+  r->get("heading_min_map_clarity", &lr.heading_min_map_clarity);
+  r->get("heading_mix", &lr.heading_mix);
+  r->get("heading_stand_down_after", &lr.heading_stand_down_after);
+  r->get("heading_stand_down_updates", &lr.heading_stand_down_updates);
   // Features from the scan.
   r->get("max_range", &lr.extractor.scan.max_range);
   // Weighting (eq. 3).
@@ -34,6 +40,8 @@ LandmarkPluginParams LoadLandmarkPluginParams(ParamReader* r, std::vector<std::s
   r->get("gate_chi2", &w.gate_chi2);
   r->get("line_weight", &w.line_weight);
   r->get("point_weight", &w.point_weight);
+  r->get("degenerate_ratio", &w.degenerate_ratio);
+  r->get("degenerate_line_weight", &w.degenerate_line_weight);
   r->get("min_line_length", &w.min_line_length);
   r->get("max_lines", &w.max_lines);
   r->get("max_points", &w.max_points);

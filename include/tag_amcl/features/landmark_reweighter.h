@@ -60,6 +60,35 @@ struct LandmarkReweighterParams {
   // Offered only while the set is this concentrated (the estimate is confident).
   double heading_max_sigma_xy = 0.5;                   // m, each of sigma_x, sigma_y
   double heading_max_sigma_yaw = 15.0 * M_PI / 180.0;  // rad
+  // Gates (issue 13: on real buildings an ungated hint made the robot lost).
+  // Offered only when |measured heading - estimate's| <= heading_gate (a
+  // larger offset is a disagreement with the laser, not a correction), the
+  // correlation has no second peak above heading_max_second_peak of the best
+  // (the pi/2 ambiguity, clutter lines) and the map's main direction near
+  // the estimate is clear (MainDirection map_clarity >= heading_min_map_clarity).
+  double heading_gate = 5.0 * M_PI / 180.0;  // rad
+  double heading_max_second_peak = 0.7;
+  double heading_min_map_clarity = 0.5;
+  // A nudge, not a replacement: this fraction of the particles (at most
+  // 0.5) has its yaw drawn around the hint, the others keep the motion
+  // model's; the laser model then decides between them.
+  double heading_mix = 0.25;
+  // Stand down: after this many valid estimates in a row that disagree
+  // (beyond heading_gate), no hint for heading_stand_down_updates updates.
+  int heading_stand_down_after = 3;
+  int heading_stand_down_updates = 50;
+};
+
+// Why the last update gave no heading hint (LandmarkUpdateStats::heading_refusal).
+enum class HeadingRefusal {
+  kNone = 0,           // offered
+  kDisabled,           // heading_correction false, no estimate or no scan
+  kInvalid,            // the main-direction estimate is not valid (confidence, wall length, edge of the window)
+  kStandingDown,       // disagreed too often lately
+  kAmbiguous,          // second correlation peak too high
+  kMapUnclear,         // the map's direction near the estimate is not clear
+  kDisagrees,          // |offset| > heading_gate
+  kSpread,             // the set is not concentrated / already narrower than heading_sigma
 };
 
 // One message per bad field, e.g. "heading_sigma (-1) must be >= 0"; the
@@ -82,6 +111,14 @@ struct LandmarkUpdateStats {
   bool heading_offered = false;
   double heading_offset = 0.0;      // rad, measured heading - estimate's
   double heading_confidence = 0.0;
+  double heading_second_peak = 0.0;  // MainDirection second_peak
+  double heading_map_clarity = 0.0;  // MainDirection map_clarity
+  double heading_scan_length = 0.0;  // m
+  HeadingRefusal heading_refusal = HeadingRefusal::kDisabled;
+  int heading_disagreements = 0;     // valid estimates beyond the gate since construction
+  int heading_stand_downs = 0;       // times it stood down since construction
+  // The pose the heading was measured around (the filter's estimate before the update).
+  Pose2 heading_estimate;
   double extract_ms = 0.0;  // wall time: extraction (scan lines + points), weighting, heading
   double weight_ms = 0.0;
   double heading_ms = 0.0;
@@ -133,6 +170,14 @@ class LandmarkReweighter : public ParticleReweighter {
   const LandmarkUpdateStats& lastUpdate() const { return stats_; }
   // The features of the last scan seen (base_link at the scan's time).
   const LandmarkObservation& lastObservation() const { return observation_; }
+  // The last reweight()'s features at one pose: their log-likelihood and
+  // what each was associated with (tools, diagnostics).
+  double explain(const Pose2& base_in_map, std::vector<FeatureAssociation>* associations) const {
+    return weighting_.logLikelihood(base_in_map, associations);
+  }
+  // Of the last reweight(): the scan lines' direction ratio (weighting.degenerate_ratio).
+  double lastDirectionRatio() const { return weighting_.lastDirectionRatio(); }
+  bool lastDegenerate() const { return weighting_.lastDegenerate(); }
 
  private:
   // Extracts the features of context's scan unless already done for it.
@@ -160,6 +205,8 @@ class LandmarkReweighter : public ParticleReweighter {
   bool observed_ = false;
   LandmarkObservation observation_;
   LandmarkUpdateStats stats_;
+  int disagree_run_ = 0;      // valid estimates in a row beyond the gate
+  int stand_down_left_ = 0;   // updates left without hints
 };
 
 }  // namespace tag_amcl

@@ -53,6 +53,18 @@ struct LandmarkWeightingParams {
   // independent of the laser model the filter also applies).
   double line_weight = 1.0;
   double point_weight = 1.0;
+  // Lines where the laser model is weak (issue 13). The lines come from the
+  // same beams the likelihood field scores: multiplying both as if
+  // independent counts that evidence twice. Where the scan's lines all run
+  // one way (a corridor: the smaller eigenvalue of sum length n n^T over the
+  // used lines below degenerate_ratio times the larger) the likelihood field
+  // is weak along the corridor and strong across it; a line then gets the
+  // exponent line_weight + (degenerate_line_weight - line_weight) (n . e)^2,
+  // e the weak direction: the lines across the corridor (an end wall, a
+  // recess) count with degenerate_line_weight, the walls along it with
+  // line_weight. degenerate_ratio 0: never (every line line_weight).
+  double degenerate_ratio = 0.0;
+  double degenerate_line_weight = 1.0;
   double min_line_length = 0.5;  // m, shorter measured lines are not used
   int max_lines = 16;            // longest lines used per update
   int max_points = 16;           // most confident points used per update
@@ -93,6 +105,10 @@ class LandmarkWeighting {
   double logLikelihood(const Pose2& base_in_map, std::vector<FeatureAssociation>* associations = nullptr) const;
 
   const LandmarkWeightingParams& params() const { return params_; }
+  // Of the last prepare(): smaller / larger eigenvalue of the used lines'
+  // sum length n n^T (1 without lines) and whether it was below degenerate_ratio.
+  double lastDirectionRatio() const { return direction_ratio_; }
+  bool lastDegenerate() const { return degenerate_; }
 
  private:
   struct PreparedLine {
@@ -102,6 +118,8 @@ class LandmarkWeighting {
     double i_aa, i_ac, i_cc;  // inverse covariance
     double alpha_gate;       // |delta alpha| beyond this cannot be within the gate
     double log_norm;         // -log(2 pi sqrt(det)) * weight
+    double weight;           // this line's exponent
+    double length;
   };
   struct PreparedPoint {
     int index;
@@ -120,6 +138,8 @@ class LandmarkWeighting {
   std::vector<PreparedPoint> points_;
   std::vector<double> scratch_;
   std::vector<int> order_;
+  double direction_ratio_ = 1.0;
+  bool degenerate_ = false;
 };
 
 }  // namespace tag_amcl

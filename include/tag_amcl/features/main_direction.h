@@ -52,6 +52,17 @@ struct HeadingCorrection {
   double offset = 0.0;      // rad: the heading is estimate.yaw + offset
   double confidence = 0.0;  // normalised cross-correlation at the peak, [0, 1]
   double scan_length = 0.0; // m of scan lines in the histogram
+  // Ambiguity of the peak (issue 13): the highest other local maximum of the
+  // correlation within the search window, at least 4 smoothing sigmas from
+  // the best, as a fraction of the best (0: none). Near 1 the scan fits the
+  // map as well turned by that other shift (clutter lines, walls not at
+  // right angles).
+  double second_peak = 0.0;
+  // How clear the map's main direction is near the position: the fraction
+  // of the map histogram's mass within +-3 smoothing sigmas of its peak
+  // (1: every map line near the estimate at one orientation mod period).
+  double map_clarity = 0.0;
+  double map_length = 0.0;  // m of map lines in the map's histogram
 };
 
 class MainDirectionEstimator {

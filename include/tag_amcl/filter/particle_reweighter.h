@@ -27,9 +27,16 @@ struct ReweightContext {
   bool has_estimate = false;
 };
 
+// A measured heading offered to the motion sampling. It nudges, never
+// replaces (issue 13): the Localizer redraws the yaw of only a fraction of
+// the particles (at most kMaxHeadingHintFraction) from N(yaw, sigma); the
+// others keep the motion model's yaw, and the laser model then weighs both
+// (a narrow proposal mixed with the motion model's).
 struct HeadingHint {
-  double yaw = 0.0;    // rad, base_link heading in the map
-  double sigma = 0.0;  // rad, standard deviation of the particles' yaw around it
+  double yaw = 0.0;       // rad, base_link heading in the map
+  double sigma = 0.0;     // rad, standard deviation of the redrawn particles' yaw around it
+  double fraction = 0.25; // of the particles redrawn, clamped to [0, kMaxHeadingHintFraction]
+  static constexpr double kMaxHeadingHintFraction = 0.5;
 };
 
 class ParticleReweighter {
@@ -37,8 +44,9 @@ class ParticleReweighter {
   virtual ~ParticleReweighter() = default;
 
   // Called after the motion model, before the laser model. Return true and
-  // fill *hint to have every particle's yaw redrawn from N(hint.yaw,
-  // hint.sigma) (positions stay as the motion model put them).
+  // fill *hint to have hint.fraction of the particles' yaw redrawn from
+  // N(hint.yaw, hint.sigma) (positions stay as the motion model put them;
+  // the other particles are left alone).
   virtual bool headingHint(const ReweightContext& /*context*/, const ParticleSet& /*particles*/,
                            HeadingHint* /*hint*/) {
     return false;

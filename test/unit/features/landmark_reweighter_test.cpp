@@ -10,9 +10,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/features/feature_map_builder.h"
@@ -247,19 +250,40 @@ TEST(LandmarkReweighterTest, HeadingHintRecoversTheHeading) {
     set.setUniformWeights();
     return set;
   };
+  // The gate opened to the search window: the heading is measured within
+  // 0.5 deg for errors of -20 ... +25 deg.
+  LandmarkReweighterParams open;
+  open.heading_gate = open.main_direction.max_offset;
   for (double error_deg : {-20.0, -8.0, 3.0, 12.0, 25.0}) {
     SCOPED_TRACE(error_deg);
     const Pose2 estimate(truth.x + 0.1, truth.y - 0.05, truth.yaw + error_deg * kDeg);
-    auto r = c.reweighter();
+    auto r = c.reweighter(open);
     HeadingHint hint;
     ASSERT_TRUE(r->headingHint(Context(scan, odom, &estimate), cloud(estimate, 0.1, 3 * kDeg), &hint));
     EXPECT_NEAR(AngleDiff(hint.yaw, truth.yaw) / kDeg, 0.0, 0.5);
     EXPECT_DOUBLE_EQ(hint.sigma, LandmarkReweighterParams().heading_sigma);
+    EXPECT_DOUBLE_EQ(hint.fraction, LandmarkReweighterParams().heading_mix);
     EXPECT_TRUE(r->lastUpdate().heading_offered);
+    EXPECT_EQ(r->lastUpdate().heading_refusal, HeadingRefusal::kNone);
     EXPECT_EQ(r->lastUpdate().heading_hints, 1);
+    EXPECT_LT(r->lastUpdate().heading_second_peak, 0.7);  // two long walls: one clear peak
+    EXPECT_GT(r->lastUpdate().heading_map_clarity, 0.9);
+  }
+  // The default gate (5 deg): an offset beyond it disagrees with the laser's
+  // estimate and is refused; within it, offered.
+  for (double error_deg : {-20.0, -8.0, -3.0, 4.0, 12.0}) {
+    SCOPED_TRACE(error_deg);
+    const Pose2 estimate(truth.x + 0.1, truth.y - 0.05, truth.yaw + error_deg * kDeg);
+    auto r = c.reweighter();
+    HeadingHint hint;
+    const bool within = std::fabs(error_deg) <= 5.0;
+    EXPECT_EQ(r->headingHint(Context(scan, odom, &estimate), cloud(estimate, 0.1, 3 * kDeg), &hint), within);
+    EXPECT_TRUE(r->lastUpdate().heading_valid);
+    EXPECT_EQ(r->lastUpdate().heading_refusal, within ? HeadingRefusal::kNone : HeadingRefusal::kDisagrees);
+    EXPECT_EQ(r->lastUpdate().heading_disagreements, within ? 0 : 1);
   }
 
-  const Pose2 estimate(truth.x, truth.y, truth.yaw + 8 * kDeg);
+  const Pose2 estimate(truth.x, truth.y, truth.yaw + 4 * kDeg);
   HeadingHint hint;
   auto r = c.reweighter();
   // No estimate, a spread-out set, a heading beyond the search window: none.
@@ -271,10 +295,70 @@ TEST(LandmarkReweighterTest, HeadingHintRecoversTheHeading) {
   const Pose2 far_off(truth.x, truth.y, truth.yaw + 38 * kDeg);
   EXPECT_FALSE(r->headingHint(Context(scan, odom, &far_off), cloud(far_off, 0.1, 3 * kDeg), &hint));
   EXPECT_FALSE(r->lastUpdate().heading_valid);
+  // A map whose direction near the estimate is not clear, an ambiguous peak: refused.
+  LandmarkReweighterParams strict = LandmarkReweighterParams();
+  strict.heading_min_map_clarity = 1.0;
+  auto unclear = c.reweighter(strict);
+  EXPECT_FALSE(unclear->headingHint(Context(scan, odom, &estimate), cloud(estimate, 0.1, 3 * kDeg), &hint));
+  EXPECT_EQ(unclear->lastUpdate().heading_refusal, HeadingRefusal::kMapUnclear);
+  strict = LandmarkReweighterParams();
+  strict.heading_max_second_peak = 0.0;
+  auto ambiguous = c.reweighter(strict);
+  EXPECT_FALSE(ambiguous->headingHint(Context(scan, odom, &estimate), cloud(estimate, 0.1, 3 * kDeg), &hint));
+  EXPECT_EQ(ambiguous->lastUpdate().heading_refusal, HeadingRefusal::kAmbiguous);
   // Switched off.
   LandmarkReweighterParams off;
   off.heading_correction = false;
   EXPECT_FALSE(c.reweighter(off)->headingHint(Context(scan, odom, &estimate), cloud(estimate, 0.1, 3 * kDeg), &hint));
+}
+
+// It stands down after heading_stand_down_after disagreements in a row, for
+// heading_stand_down_updates updates, even when the heading then agrees.
+TEST(LandmarkReweighterTest, HeadingHintStandsDownWhenItKeepsDisagreeing) {
+  Corridor& c = World_();
+  const Pose2 truth(15.0, 0.9, 0.12);
+  const LaserScan scan = c.scan(truth, 100.0);
+  ParticleSet set(300);
+  set.resize(300);
+  Rng rng(4);
+  for (int i = 0; i < 300; ++i) {
+    set.setPose(i, Pose2(truth.x + rng.gaussian(0.1), truth.y + rng.gaussian(0.1), truth.yaw + rng.gaussian(0.05)));
+  }
+  set.setUniformWeights();
+  LandmarkReweighterParams p;
+  p.heading_stand_down_after = 2;
+  p.heading_stand_down_updates = 3;
+  auto r = c.reweighter(p);
+  const Pose2 wrong(truth.x, truth.y, truth.yaw + 12 * kDeg), right(truth.x, truth.y, truth.yaw + 2 * kDeg);
+  HeadingHint hint;
+  const Pose2 odom;
+  EXPECT_FALSE(r->headingHint(Context(scan, odom, &wrong), set, &hint));
+  EXPECT_EQ(r->lastUpdate().heading_stand_downs, 0);
+  EXPECT_FALSE(r->headingHint(Context(scan, odom, &wrong), set, &hint));
+  EXPECT_EQ(r->lastUpdate().heading_stand_downs, 1);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_FALSE(r->headingHint(Context(scan, odom, &right), set, &hint));
+    EXPECT_EQ(r->lastUpdate().heading_refusal, HeadingRefusal::kStandingDown);
+  }
+  EXPECT_TRUE(r->headingHint(Context(scan, odom, &right), set, &hint));
+  EXPECT_EQ(r->lastUpdate().heading_hints, 1);
+  // One agreement in between resets the count.
+  EXPECT_FALSE(r->headingHint(Context(scan, odom, &wrong), set, &hint));
+  EXPECT_TRUE(r->headingHint(Context(scan, odom, &right), set, &hint));
+  EXPECT_FALSE(r->headingHint(Context(scan, odom, &wrong), set, &hint));
+  EXPECT_EQ(r->lastUpdate().heading_stand_downs, 1);
+  // Bad values: one message each.
+  LandmarkReweighterParams bad;
+  bad.heading_mix = 1.0;
+  bad.heading_gate = 0.0;
+  bad.heading_stand_down_after = 0;
+  bad.heading_max_second_peak = 2.0;
+  const std::vector<std::string> errors = ValidateLandmarkReweighterParams(bad);
+  auto has = [&](const std::string& text) { return std::find(errors.begin(), errors.end(), text) != errors.end(); };
+  EXPECT_TRUE(has("heading_mix (1) must be in (0, 0.5]: a hint nudges part of the set, never replaces its yaw"));
+  EXPECT_TRUE(has("heading_gate (0) must be > 0"));
+  EXPECT_TRUE(has("heading_stand_down_after (0) must be >= 1"));
+  EXPECT_TRUE(has("heading_max_second_peak (2) must be in [0, 1]"));
 }
 
 // A frame's edges are detected when it arrives (setOmniFrame, or
@@ -354,6 +438,38 @@ TEST(LandmarkReweighterTest, CalledOncePerFilterUpdateInALocalizer) {
   EXPECT_EQ(hinted, updates - 1);
   EXPECT_EQ(r->lastUpdate().heading_hints, updates - 1);
   const Pose2 estimate = localizer.poseAt(truth);
+  // A hint nudges: a second localizer with the same seed and a reweighter
+  // whose hint is far off keeps tracking (the redrawn quarter loses to the laser).
+  {
+    struct WrongHint : ParticleReweighter {
+      bool headingHint(const ReweightContext& context, const ParticleSet&, HeadingHint* hint) override {
+        hint->yaw = context.estimate.yaw + 20 * kDeg;
+        hint->sigma = 1 * kDeg;
+        hint->fraction = 1.0;  // asks for all: clamped to half
+        return true;
+      }
+      bool reweight(const ReweightContext&, ParticleSet*) override { return false; }
+      std::string name() const override { return "wrong"; }
+    };
+    Localizer nudged(params, c.map);
+    nudged.addReweighter(std::make_shared<WrongHint>());
+    Pose2 t(11.0, 1.0, 0.0);
+    nudged.setPose(t, Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
+    int redrawn_max = 0;
+    for (int k = 0; k < 12; ++k) {
+      t.x += 0.1;
+      nudged.processScan(t, c.scan(t, 100.0 + 0.25 * k));
+      int far = 0;
+      for (size_t i = 0; i < nudged.particles().size(); ++i) {
+        if (std::fabs(AngleDiff(nudged.particles().yaw()[i], t.yaw)) > 10 * kDeg) ++far;
+      }
+      redrawn_max = std::max(redrawn_max, far);
+    }
+    EXPECT_LE(redrawn_max, static_cast<int>(0.6 * nudged.particles().size()));
+    const Pose2 e = nudged.poseAt(t);
+    EXPECT_LT(std::fabs(AngleDiff(e.yaw, t.yaw)), 1.0 * kDeg);
+    EXPECT_LT(std::hypot(e.x - t.x, e.y - t.y), 0.05);
+  }
   EXPECT_LT(std::hypot(estimate.x - truth.x, estimate.y - truth.y), 0.05);
   EXPECT_LT(std::fabs(AngleDiff(estimate.yaw, truth.yaw)), 1.0 * kDeg);
 }
