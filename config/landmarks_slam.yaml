@@ -14,18 +14,20 @@ landmarks:
   # Weighting: the lines are a second view of the beams the likelihood
   # field already scores. They count where that field is weak: along a
   # corridor (the scan's lines all one way), the lines across it.
-  sigma_alpha: 0.0262        # rad; measured spread on Intel/ACES: see docs/features.md
+  # sigma_alpha, sigma_c: the spread of the lines' residuals against the map
+  # at the filter's poses on Intel / ACES (robust sd 1.9 / 1.4 deg, 51 / 52 mm).
+  sigma_alpha: 0.0262        # rad (1.5 deg)
   sigma_c: 0.05              # m
-  line_weight: 0.0           # walls the likelihood field already holds
+  line_weight: 0.1           # walls the likelihood field already holds (1 counts the beams twice)
   degenerate_ratio: 0.1      # lines' smaller/larger eigenvalue below this: a corridor
   degenerate_line_weight: 1.0
   # Heading correction: gated, a nudge of a quarter of the particles.
   heading_correction: true
   heading_sigma: 0.01745     # rad (1 deg)
-  heading_gate: 0.0524       # rad (3 deg)
+  heading_gate: 0.0873       # rad (5 deg)
   heading_max_second_peak: 0.7
   heading_min_map_clarity: 0.5
-  heading_mix: 0.25
+  heading_mix: 0.5           # half the set redrawn around the hint, half keeps the motion model's yaw
   heading_stand_down_after: 3
   heading_stand_down_updates: 50
   main_direction_min_scan_length: 4.0  # m of walls in the scan

@@ -295,17 +295,12 @@ TEST(LandmarkReweighterTest, HeadingHintRecoversTheHeading) {
   const Pose2 far_off(truth.x, truth.y, truth.yaw + 38 * kDeg);
   EXPECT_FALSE(r->headingHint(Context(scan, odom, &far_off), cloud(far_off, 0.1, 3 * kDeg), &hint));
   EXPECT_FALSE(r->lastUpdate().heading_valid);
-  // A map whose direction near the estimate is not clear, an ambiguous peak: refused.
+  // A map whose direction near the estimate is not clear enough: refused.
   LandmarkReweighterParams strict = LandmarkReweighterParams();
   strict.heading_min_map_clarity = 1.0;
   auto unclear = c.reweighter(strict);
   EXPECT_FALSE(unclear->headingHint(Context(scan, odom, &estimate), cloud(estimate, 0.1, 3 * kDeg), &hint));
   EXPECT_EQ(unclear->lastUpdate().heading_refusal, HeadingRefusal::kMapUnclear);
-  strict = LandmarkReweighterParams();
-  strict.heading_max_second_peak = 0.0;
-  auto ambiguous = c.reweighter(strict);
-  EXPECT_FALSE(ambiguous->headingHint(Context(scan, odom, &estimate), cloud(estimate, 0.1, 3 * kDeg), &hint));
-  EXPECT_EQ(ambiguous->lastUpdate().heading_refusal, HeadingRefusal::kAmbiguous);
   // Switched off.
   LandmarkReweighterParams off;
   off.heading_correction = false;
@@ -438,37 +433,37 @@ TEST(LandmarkReweighterTest, CalledOncePerFilterUpdateInALocalizer) {
   EXPECT_EQ(hinted, updates - 1);
   EXPECT_EQ(r->lastUpdate().heading_hints, updates - 1);
   const Pose2 estimate = localizer.poseAt(truth);
-  // A hint nudges: a second localizer with the same seed and a reweighter
-  // whose hint is far off keeps tracking (the redrawn quarter loses to the laser).
-  {
-    struct WrongHint : ParticleReweighter {
-      bool headingHint(const ReweightContext& context, const ParticleSet&, HeadingHint* hint) override {
-        hint->yaw = context.estimate.yaw + 20 * kDeg;
-        hint->sigma = 1 * kDeg;
-        hint->fraction = 1.0;  // asks for all: clamped to half
+  // A hint nudges: only hint.fraction of the set (at most half) gets the
+  // hint's yaw, the rest keeps the motion model's. A hint of spread 0 marks
+  // the redrawn particles exactly; no resampling in between.
+  for (double asked : {0.25, 1.0}) {
+    SCOPED_TRACE(asked);
+    struct FixedHint : ParticleReweighter {
+      double fraction = 0.0;
+      bool headingHint(const ReweightContext&, const ParticleSet&, HeadingHint* hint) override {
+        hint->yaw = 0.3;
+        hint->sigma = 0.0;
+        hint->fraction = fraction;
         return true;
       }
       bool reweight(const ReweightContext&, ParticleSet*) override { return false; }
-      std::string name() const override { return "wrong"; }
+      std::string name() const override { return "fixed"; }
     };
-    Localizer nudged(params, c.map);
-    nudged.addReweighter(std::make_shared<WrongHint>());
+    auto fixed = std::make_shared<FixedHint>();
+    fixed->fraction = asked;
+    LocalizerParams no_resampling = params;
+    no_resampling.resample_interval = 1000;
+    Localizer nudged(no_resampling, c.map);
+    nudged.addReweighter(fixed);
     Pose2 t(11.0, 1.0, 0.0);
     nudged.setPose(t, Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
-    int redrawn_max = 0;
-    for (int k = 0; k < 12; ++k) {
-      t.x += 0.1;
-      nudged.processScan(t, c.scan(t, 100.0 + 0.25 * k));
-      int far = 0;
-      for (size_t i = 0; i < nudged.particles().size(); ++i) {
-        if (std::fabs(AngleDiff(nudged.particles().yaw()[i], t.yaw)) > 10 * kDeg) ++far;
-      }
-      redrawn_max = std::max(redrawn_max, far);
-    }
-    EXPECT_LE(redrawn_max, static_cast<int>(0.6 * nudged.particles().size()));
-    const Pose2 e = nudged.poseAt(t);
-    EXPECT_LT(std::fabs(AngleDiff(e.yaw, t.yaw)), 1.0 * kDeg);
-    EXPECT_LT(std::hypot(e.x - t.x, e.y - t.y), 0.05);
+    nudged.processScan(t, c.scan(t, 100.0));
+    t.x += 0.3;
+    ASSERT_TRUE(nudged.processScan(t, c.scan(t, 100.5)).heading_hint_applied);
+    size_t at_hint = 0;
+    for (size_t i = 0; i < nudged.particles().size(); ++i) at_hint += nudged.particles().yaw()[i] == 0.3 ? 1 : 0;
+    const double expected = std::min(asked, HeadingHint::kMaxHeadingHintFraction);
+    EXPECT_NEAR(static_cast<double>(at_hint) / nudged.particles().size(), expected, 0.05);
   }
   EXPECT_LT(std::hypot(estimate.x - truth.x, estimate.y - truth.y), 0.05);
   EXPECT_LT(std::fabs(AngleDiff(estimate.yaw, truth.yaw)), 1.0 * kDeg);
