@@ -72,7 +72,7 @@ struct LandmarkReweighterParams {
   // A nudge, not a replacement: this fraction of the particles (at most
   // 0.5) has its yaw drawn around the hint, the others keep the motion
   // model's; the laser model then decides between them.
-  double heading_mix = 0.25;
+  double heading_mix = 0.5;
   // Stand down: after this many valid estimates in a row that disagree
   // (beyond heading_gate), no hint for heading_stand_down_updates updates.
   int heading_stand_down_after = 3;
