@@ -15,8 +15,13 @@ and records the kidnaps declared and the relations error (Kümmerle et al.
 2009). Writes OUT/kidnap_clutter.csv, OUT/kidnap_clutter.png and prints a
 markdown table.
 
+--drift instead corrupts the odometry (tools/corrupt_odometry.py: 5 % scale,
+0.03 rad of heading bias per metre) and runs off / default with the shared
+alphas and with alphas set too small (0.01): where plain MCL loses the
+robot, the recovery hypotheses' local share brings it back.
+
     kidnap_clutter_experiment.py [--cases intel aces] [--fractions 0 0.1 ...]
-        [--seeds 0 1 2 3] [--out build/kidnap_clutter]
+        [--seeds 0 1 2 3] [--out build/kidnap_clutter] [--drift]
 """
 
 import argparse
@@ -49,12 +54,12 @@ def offline_binary():
     return os.path.join(workspace, "devel", "lib", "tag_amcl", "tag_amcl_offline")
 
 
-def run_case(case_dir, bag, seed, config, out_csv):
+def run_case(case_dir, bag, seed, config, out_csv, extra=()):
     case = yaml.safe_load(open(os.path.join(case_dir, "case.yaml")))
     cmd = [offline_binary(), "--bag", bag, "--params", os.path.join(DATA, "params_diff.yaml"),
            "--map", os.path.join(case_dir, case["map"]), "--output", out_csv,
            "--initial-pose"] + [str(v) for v in case["initial_pose"]] + ["--set", f"random_seed={seed}"]
-    for kv in CONFIGS[config]:
+    for kv in list(CONFIGS[config]) + list(extra):
         cmd += ["--set", kv]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     kidnaps = int(re.search(r"kidnaps declared: (\d+)", out).group(1))
@@ -76,6 +81,34 @@ def cluttered_bag(case_dir, name, fraction, out_dir):
                           "--fraction", str(fraction)], check=True, capture_output=True, text=True).stdout
     share = float(re.search(r"([\d.]+) % of the beams shortened", out).group(1)) / 100.0
     return path, share
+
+
+def drift(args):
+    """Biased odometry, alphas right and too small: off vs default."""
+    os.makedirs(args.out, exist_ok=True)
+    print("| case | odom_alpha1-4 | `kidnap_detection: false` | default: kidnaps (recovered) per seed; error |")
+    print("|---|---:|---|---|")
+    for name in args.cases:
+        case_dir = os.path.join(DATA, name)
+        case = yaml.safe_load(open(os.path.join(case_dir, "case.yaml")))
+        bag = os.path.join(args.out, f"{name}_biased.bag")
+        subprocess.run([sys.executable, os.path.join(TOOLS, "corrupt_odometry.py"), os.path.join(case_dir, case["bag"]),
+                        bag, "--scale", "1.05", "--yaw-per-m", "0.03"], check=True, capture_output=True)
+        for alpha in (0.05, 0.01):
+            alphas = [f"odom_alpha{i}={alpha}" for i in range(1, 5)]
+            cells = {}
+            for config in ("off", "default"):
+                rs = [run_case(case_dir, bag, seed, config,
+                               os.path.join(args.out, f"{name}_drift_{alpha:g}_{config}_{seed}.csv"), alphas)
+                      for seed in args.seeds]
+                cells[config] = rs
+            off, on = cells["off"], cells["default"]
+            mean = lambda rs, k: sum(r[k] for r in rs) / len(rs)  # noqa: E731
+            print(f"| {name} | {alpha:g} | {mean(off, 'trans'):.3f} m / {mean(off, 'rot'):.2f}° | "
+                  f"{' '.join(str(r['kidnaps']) + ' (' + str(r['recovered']) + ')' for r in on)}; "
+                  f"{mean(on, 'trans'):.3f} m / {mean(on, 'rot'):.2f}° |", flush=True)
+        os.remove(bag)
+    return 0
 
 
 def plot(rows, path):
@@ -118,10 +151,13 @@ def main(argv=None):
     ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2, 3])
     ap.add_argument("--configs", nargs="+", default=list(CONFIGS))
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "kidnap_clutter"))
+    ap.add_argument("--drift", action="store_true", help="biased odometry, alphas right and too small")
     args = ap.parse_args(argv)
     if not os.path.isdir(DATA):
         print(f"kidnap_clutter_experiment: {DATA} is missing (the shared benchmark data)", file=sys.stderr)
         return 2
+    if args.drift:
+        return drift(args)
     os.makedirs(args.out, exist_ok=True)
     rows = []
     for name in args.cases:

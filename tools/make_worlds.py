@@ -125,7 +125,7 @@ def map_yaml(world):
             % (world.name, world.name, RES, world.origin[0], world.origin[1]))
 
 
-def scenario_yaml(world, robot, events, sensors, duration, seed=1, name=None, note=None):
+def scenario_yaml(world, robot, events, sensors, duration, seed=1, name=None, note=None, clutter=None):
     out = []
     out.append("# %s world: %s" % (world.name, world.description[0]))
     for line in world.description[1:]:
@@ -163,6 +163,14 @@ def scenario_yaml(world, robot, events, sensors, duration, seed=1, name=None, no
     if events:
         out.append("events:")
         out.extend("  - %s" % fmt(e) for e in events)
+    if clutter:
+        out.append("clutter:      # what the map does not hold (docs/simulator.md)")
+        for key, value in clutter.items():
+            if isinstance(value, list) and value and isinstance(value[0], dict):
+                out.append("  %s:" % key)
+                out.extend("    - %s" % fmt(v) for v in value)
+            else:
+                out.append("  %s: %s" % (key, fmt(value)))
     out.append("sensors:")
     out.extend("  " + line for line in sensors)
     return "\n".join(out) + "\n"
@@ -397,6 +405,30 @@ VARIANTS = [
       {"type": "kidnap", "t": 30.0, "path_time": 1.0},
       {"type": "kidnap", "t": 45.0, "path_time": 53.0}], 55.0),
 ]
+# The factory as it is on a busy day: eight people (three of them walking to
+# points beside the robot's path, crossing its view and standing next to it),
+# four pallets parked in free space, machine M2 moved 0.5 m east and the south
+# door open, none of it in the map the localizer is given.
+FACTORY_CLUTTER = {
+    "people": 8, "near_robot": 3, "radius": [0.15, 0.25], "speed": [0.5, 1.2], "pause_max": 4.0,
+    "objects": [{"name": "pallet_1", "x": [1.0, 2.2], "y": [7.0, 8.0]},
+                {"name": "pallet_2", "x": [12.3, 13.0], "y": [7.5, 8.7]},
+                {"name": "pallet_3", "x": [8.8, 9.6], "y": [1.2, 2.0]},
+                {"name": "box_1", "x": [5.0, 5.8], "y": [5.8, 6.3]}],
+    "cleared": [{"name": "door_south_open", "x": [6.5, 7.5], "y": [-0.25, 0.0]},
+                {"name": "M2_old_place", "x": [6.0, 6.5], "y": [9.0, 9.97]}],
+    "filled": [{"name": "M2_new_place", "x": [8.0, 8.5], "y": [9.0, 9.97]}],
+}
+CLUTTER_VARIANTS = [
+    ("factory_clutter", factory,
+     ["Variant: the hall on a busy day (FACTORY_CLUTTER in tools/make_worlds.py): people,",
+      "pallets, machine M2 moved 0.5 m, the south door open; none of it in the map."],
+     [], 60.0),
+    ("factory_clutter_kidnap_blind", factory,
+     ["Variant: factory_clutter with the kidnap of factory_kidnap_blind (camera off from",
+      "the kidnap for 35 s): the scan must tell the kidnap from the clutter."],
+     [KIDNAP, {"type": "dropout", "sensor": "camera", "start": 21.0, "end": 56.0}], 60.0),
+]
 ROBOT_RADIUS = 0.23  # m, Robotino's footprint
 
 
@@ -484,6 +516,12 @@ def main():
         world, robot, _, sensors, _ = make()
         write(os.path.join(ROOT, "scenarios", name + ".yaml"),
               scenario_yaml(world, robot, events, sensors, duration, name=name, note=note),
+              args.check, changed)
+    for name, make, note, events, duration in CLUTTER_VARIANTS:
+        world, robot, _, sensors, _ = make()
+        write(os.path.join(ROOT, "scenarios", name + ".yaml"),
+              scenario_yaml(world, robot, events, sensors, duration, name=name, note=note,
+                            clutter=FACTORY_CLUTTER),
               args.check, changed)
     for path in changed:
         print(("out of date: " if args.check else "wrote ") + os.path.relpath(path, ROOT))

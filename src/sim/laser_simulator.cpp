@@ -43,7 +43,8 @@ std::vector<std::string> ValidateLaserSimParams(const LaserSimParams& p) {
   return errors;
 }
 
-LaserSimulator::LaserSimulator(const LaserSimParams& params, const World& world) : params_(params) {
+LaserSimulator::LaserSimulator(const LaserSimParams& params, const World& world, const SceneClutter* clutter)
+    : params_(params), clutter_(clutter) {
   const std::vector<std::string> errors = ValidateLaserSimParams(params_);
   ThrowIfInvalid("", errors);
   upside_down_ = std::fabs(NormalizeAngle(params_.laser_in_base.roll)) > M_PI / 2;
@@ -52,18 +53,24 @@ LaserSimulator::LaserSimulator(const LaserSimParams& params, const World& world)
   else if (params_.no_return == "nan") no_return_value_ = std::numeric_limits<float>::quiet_NaN();
   else no_return_value_ = static_cast<float>(params_.range_max);
   const OccupancyMap& map = world.map();
-  caster_ = GridRayCaster(map.width(), map.height(), map.resolution(), map.origin(),
-                          world.solidAbove(params_.laser_in_base.z));
+  std::vector<uint8_t> solid = world.solidAbove(params_.laser_in_base.z);
+  if (clutter_) clutter_->applyStatic(map, &solid);
+  caster_ = GridRayCaster(map.width(), map.height(), map.resolution(), map.origin(), std::move(solid));
 }
 
-void LaserSimulator::scan(const Pose2& base_in_map, Rng* rng, std::vector<float>* ranges) const {
+void LaserSimulator::scan(const Pose2& base_in_map, double t, Rng* rng, std::vector<float>* ranges) const {
   const Pose2 laser = base_in_map * laser_in_base_;
+  discs_.clear();
+  if (clutter_) clutter_->discsAt(t, &discs_);
   const double sign = upside_down_ ? -1.0 : 1.0;  // upside down: beams sweep clockwise seen from above
   ranges->resize(params_.beams);
   for (int k = 0; k < params_.beams; ++k) {
     const double bearing = laser.yaw + sign * (params_.angle_min + k * params_.angle_increment);
     const GridRayHit hit = caster_.cast(laser.x, laser.y, bearing, params_.range_max);
     double r = hit.hit ? hit.range : std::numeric_limits<double>::infinity();
+    if (!discs_.empty() && r > 0.0) {
+      r = std::min(r, SceneClutter::RangeToDiscs(discs_, laser.x, laser.y, std::cos(bearing), std::sin(bearing)));
+    }
     if (rng) {
       // Draw every random number for every beam, so one beam's outcome never
       // shifts the noise of the next (same seed, same scan, any world).

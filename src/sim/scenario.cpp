@@ -26,6 +26,7 @@ std::vector<std::string> ValidateScenario(const Scenario& s) {
   } catch (const std::exception& e) {
     errors.push_back(std::string("robot: ") + e.what());
   }
+  for (auto& e : ValidateSceneClutterParams(s.clutter)) errors.push_back(e);
   for (size_t k = 0; k < s.kidnaps.size(); ++k) {
     const KidnapEvent& e = s.kidnaps[k];
     if (!(e.t > 0.0)) errors.push_back("events: kidnap at t = " + FormatNumber(e.t) + " must be after the start (t > 0)");

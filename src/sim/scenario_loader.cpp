@@ -354,6 +354,39 @@ void ReadEvents(Reader& top, std::vector<std::string>* errors, Scenario* s) {
   });
 }
 
+void ReadClutter(Reader& top, std::vector<std::string>* errors, Scenario* s) {
+  if (!top.has("clutter")) return;
+  Reader c = top.child("clutter");
+  SceneClutterParams& p = s->clutter;
+  c.integer("people", &p.people);
+  c.integer("near_robot", &p.near_robot);
+  double range[2];
+  if (c.list("radius", 2, range)) {
+    p.radius_min = range[0];
+    p.radius_max = range[1];
+  }
+  if (c.list("speed", 2, range)) {
+    p.speed_min = range[0];
+    p.speed_max = range[1];
+  }
+  c.num("pause_max", &p.pause_max);
+  c.num("near_distance", &p.near_distance);
+  c.seed("seed", &p.seed);
+  auto rects = [&](const char* key, std::vector<ClutterRect>* out) {
+    ForEach(c, key, errors, [&](Reader& e, size_t) {
+      double x[2] = {0, 0}, y[2] = {0, 0};
+      if (!e.list("x", 2, x) || !e.list("y", 2, y)) e.error("", "needs x: [min, max] and y: [min, max]");
+      std::string name;
+      e.str("name", &name);
+      out->push_back({x[0], x[1], y[0], y[1]});
+    });
+  };
+  rects("objects", &p.objects);
+  rects("cleared", &p.cleared);
+  rects("filled", &p.filled);
+  c.finish();
+}
+
 // An enabled camera needs its calibration file: `load` reads it; a missing
 // name or an unreadable file becomes one message.
 template <typename Load>
@@ -527,6 +560,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
     errors.push_back("robot is required (waypoints or velocity)");
   }
   ReadEvents(top, &errors, &s);
+  ReadClutter(top, &errors, &s);
   {
     Reader sensors = top.child("sensors");
     ReadSensors(sensors, base_directory, &errors, &s);

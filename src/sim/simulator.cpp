@@ -40,7 +40,9 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
   clocks_[kOdometry] = {true, scenario_.odometry.rate,
                         start_ + SecondsToSimTime(scenario_.odometry.time_offset), 0};
   if (scenario_.laser_enabled) {
-    laser_ = std::make_unique<LaserSimulator>(scenario_.laser, *world_);
+    clutter_ = std::make_unique<SceneClutter>(scenario_.clutter, world_->map(), scenario_.makePath(),
+                                              scenario_.duration, seed);
+    laser_ = std::make_unique<LaserSimulator>(scenario_.laser, *world_, clutter_.get());
     clocks_[kLaser] = {true, scenario_.laser.rate, start_ + SecondsToSimTime(scenario_.laser.time_offset), 0};
   }
   // Ground truth with every scan by default (same stamps), else its own rate.
@@ -136,7 +138,7 @@ void Simulator::emit(Stream stream, SimTime stamp, SimulatorSink* sink) {
       // Draw the noise even when dropped out, so a dropout does not shift
       // the noise of every later scan.
       const LaserSimParams& p = scenario_.laser;
-      laser_->scan(motion_.truthAt(t), &laser_rng_, &scan_.ranges);
+      laser_->scan(motion_.truthAt(t), t, &laser_rng_, &scan_.ranges);
       if (droppedOut("laser", t)) return;
       scan_.stamp = stamp;
       scan_.frame_id = p.frame_id;

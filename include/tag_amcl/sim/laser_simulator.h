@@ -12,6 +12,7 @@
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/sim/grid_ray_caster.h"
 #include "tag_amcl/sim/pose3.h"
+#include "tag_amcl/sim/scene_clutter.h"
 #include "tag_amcl/sim/world.h"
 
 namespace tag_amcl {
@@ -42,12 +43,18 @@ std::vector<std::string> ValidateLaserSimParams(const LaserSimParams& params);
 
 class LaserSimulator {
  public:
-  // Throws std::invalid_argument with the validation messages.
-  LaserSimulator(const LaserSimParams& params, const World& world);
+  // Throws std::invalid_argument with the validation messages. `clutter`
+  // (may be null; must outlive the simulator) adds what the map does not
+  // hold: its objects and changes to the grid, its people at scan time.
+  LaserSimulator(const LaserSimParams& params, const World& world, const SceneClutter* clutter = nullptr);
 
-  // Ranges of one scan with base_link at `base_in_map`, noise from `rng`
-  // (nullptr: exact ranges, no clutter or dropouts, not quantised).
-  void scan(const Pose2& base_in_map, Rng* rng, std::vector<float>* ranges) const;
+  // Ranges of one scan with base_link at `base_in_map` at time t (s since
+  // the start: where the clutter's people are), noise from `rng` (nullptr:
+  // exact ranges, no random short readings or dropouts, not quantised).
+  void scan(const Pose2& base_in_map, double t, Rng* rng, std::vector<float>* ranges) const;
+  void scan(const Pose2& base_in_map, Rng* rng, std::vector<float>* ranges) const {
+    scan(base_in_map, 0.0, rng, ranges);
+  }
 
   // The laser's planar pose in base_link (yaw of the mount; an upside-down
   // mount mirrors the beam angles, which scan() accounts for).
@@ -62,6 +69,8 @@ class LaserSimulator {
   bool upside_down_ = false;
   float no_return_value_ = 0.0f;
   GridRayCaster caster_;
+  const SceneClutter* clutter_ = nullptr;
+  mutable std::vector<ClutterDisc> discs_;
 };
 
 }  // namespace tag_amcl

@@ -16,6 +16,7 @@
 #include "tag_amcl/sim/pose3.h"
 #include "tag_amcl/sim/robot_motion.h"
 #include "tag_amcl/sim/robot_path.h"
+#include "tag_amcl/sim/scene_clutter.h"
 #include "tag_amcl/sim/world.h"
 
 namespace tag_amcl {
@@ -74,6 +75,7 @@ struct Scenario {
 
   std::vector<KidnapEvent> kidnaps;
   std::vector<DropoutEvent> dropouts;
+  SceneClutterParams clutter;  // people, objects and changes the map does not hold
 
   bool laser_enabled = true;
   LaserSimParams laser;

@@ -82,6 +82,7 @@ class Simulator {
   RobotMotion motion_;
   SimTime start_ = 0, end_ = 0;
   std::array<Clock, kStreamCount> clocks_;
+  std::unique_ptr<SceneClutter> clutter_;  // the laser keeps a pointer to it
   std::unique_ptr<LaserSimulator> laser_;
   std::unique_ptr<OdometrySimulator> odometry_;
   std::unique_ptr<CameraRenderer> camera_;
