@@ -323,10 +323,13 @@ def experiment_nominal(ctx):
                    report.fmt(maximum([x["final_err_xy"] for x in rs]), 3)])
     p = ctx.monitor
     body = ("Factory world without kidnaps, seeds %d..%d, the whole 60 s path each; monitor settings: "
-            "kidnap_persistence %s, kidnapped_sigma_xy %s, kidnap_min_scan_fit %s, kidnap_scan_fit_distance %s, "
+            "kidnap_persistence %s (and %s m), kidnapped_sigma_xy %s, kidnap_max_scan_conflict %s, "
+            "kidnap_min_scan_fit %s (the legacy fit test; 0 = off), kidnap_scan_fit_distance %s, "
             "kidnap_seed_count %s. Worst fit = min over %s-update windows of the window's highest fit "
-            "(a kidnap_min_scan_fit at or below it raises no alarm).\n\n"
-            % (seeds[0], seeds[-1], p["kidnap_persistence"], p["kidnapped_sigma_xy"], p["kidnap_min_scan_fit"],
+            "(a legacy kidnap_min_scan_fit at or below it would raise no alarm; docs/kidnap.md has the "
+            "scan-conflict test that replaced it).\n\n"
+            % (seeds[0], seeds[-1], p["kidnap_persistence"], p["kidnap_persistence_distance"],
+               p["kidnapped_sigma_xy"], p["kidnap_max_scan_conflict"], p["kidnap_min_scan_fit"],
                p["kidnap_scan_fit_distance"], p["kidnap_seed_count"], p["kidnap_persistence"]))
     body += report.md_table(["method", "runs", "simulated min", "TRACKING min", "false KIDNAPPED", "min fit",
                              "worst fit", "max σxy (m)", "inconsistent seeds", "longest streak",
@@ -355,16 +358,22 @@ def experiment_nominal(ctx):
     ctx.table("false_alarms", "False KIDNAPPED alarms in nominal runs", body, rows)
     plots.scan_fit_distribution(ctx.figure("exp_scan_fit"),
                                 "scan fit: nominal tracking vs after a kidnap (factory)", nominal_fits,
-                                getattr(ctx, "kidnapped_fits", []), float(p["kidnap_min_scan_fit"]), suggested)
+                                getattr(ctx, "kidnapped_fits", []), LEGACY_MIN_SCAN_FIT, suggested)
 
 
 # --- main ---------------------------------------------------------------------------------
+
+# The fit threshold the monitor used before issue 12 (now off by default), drawn
+# for comparison in the scan-fit figure.
+LEGACY_MIN_SCAN_FIT = 0.6
+
 
 def monitor_params(extra):
     import yaml
     with open(os.path.join(ROOT, "config", "robotino.yaml")) as f:
         cfg = yaml.safe_load(f) or {}
-    defaults = {"kidnap_persistence": 3, "kidnapped_sigma_xy": 0.5, "kidnap_min_scan_fit": 0.6,
+    defaults = {"kidnap_persistence": 3, "kidnap_persistence_distance": 0.5, "kidnapped_sigma_xy": 0.5,
+                "kidnap_max_scan_conflict": 0.25, "kidnap_min_scan_fit": 0.0,
                 "kidnap_scan_fit_distance": 0.25, "kidnap_seed_count": 2}  # filter/kidnap_monitor.h
     return {k: extra.get(k, cfg.get(k, v)) for k, v in defaults.items()}
 

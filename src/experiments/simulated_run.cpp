@@ -231,6 +231,7 @@ struct SimulatedRun::Impl : public SimulatorSink {
     row.fell_back_to_global = update.fell_back_to_global;
     row.recovered = update.recovered;
     row.kidnap_cleared = update.kidnap_cleared;
+    row.expanded = update.expanded;
     row.reason = localizer.transitionReason();
     if (landmarks && update.filter_updated) {
       const LandmarkUpdateStats& l = landmarks->lastUpdate();

@@ -34,6 +34,15 @@ std::vector<std::string> ValidateKidnapRecoveryParams(const KidnapRecoveryParams
     errors.push_back("kidnap_recovery_switch_persistence (" + std::to_string(p.switch_persistence) +
                      ") must be >= 1");
   }
+  if (!(p.expansion_conflict > 0.0 && p.expansion_conflict <= 1.0)) {
+    errors.push_back("kidnap_expansion_conflict (" + FormatNumber(p.expansion_conflict) + ") must be in (0, 1] (1 disables)");
+  }
+  if (p.expansion_persistence < 1) {
+    errors.push_back("kidnap_expansion_persistence (" + std::to_string(p.expansion_persistence) + ") must be >= 1");
+  }
+  if (!(p.expansion_distance >= 0.0) || !std::isfinite(p.expansion_distance)) {
+    errors.push_back("kidnap_expansion_distance (" + FormatNumber(p.expansion_distance) + ") must be >= 0 m");
+  }
   if (!(p.switch_distance >= 0.0) || !std::isfinite(p.switch_distance)) {
     errors.push_back("kidnap_recovery_switch_distance (" + FormatNumber(p.switch_distance) + ") must be >= 0 m");
   }
@@ -51,8 +60,9 @@ Pose2 KidnapRecovery::localSample(const Pose2& around) {
                NormalizeAngle(around.yaw + rng_.gaussian(params_.local_sigma_yaw)));
 }
 
-void KidnapRecovery::start(const Pose2& tracked) {
+void KidnapRecovery::start(const Pose2& tracked, bool local_only) {
   if (!enabled()) return;
+  local_only_ = local_only;
   if (!filter_) {
     ParticleFilterParams p;
     p.min_particles = params_.min_particles;
@@ -61,7 +71,7 @@ void KidnapRecovery::start(const Pose2& tracked) {
   }
   ParticleSet& set = filter_->mutableParticles();
   set.resize(params_.particles);
-  const bool global = filter_->hasFreeSpace();
+  const bool global = filter_->hasFreeSpace() && !local_only_;
   for (size_t i = 0; i < set.size(); ++i) {
     const bool local = !global || rng_.uniform() < params_.local_fraction;
     set.setPose(i, local ? localSample(tracked) : filter_->sampleFreeSpace());
@@ -108,14 +118,14 @@ bool KidnapRecovery::update(SensorModel* sensor, const SelectedBeams& beams, con
 
   filter_->resample();
   ParticleSet& set = filter_->mutableParticles();
-  const bool global = filter_->hasFreeSpace();
+  const bool global = filter_->hasFreeSpace() && !local_only_;
   for (size_t i = 0; i < set.size(); ++i) {
     if (rng_.uniform() >= params_.inject_fraction) continue;
     const bool local = !global || rng_.uniform() < params_.local_fraction;
     set.setPose(i, local ? localSample(tracked) : filter_->sampleFreeSpace());
   }
   if (!switch_now) return false;
-  reason_ = "recovered without tags: the hypothesis at (" + FormatNumber(best_.x) + ", " +
+  reason_ = std::string(local_only_ ? "local expansion" : "recovered without tags") + ": the hypothesis at (" + FormatNumber(best_.x) + ", " +
             FormatNumber(best_.y) + ") explained the scans better than the tracked pose (score " +
             FormatNumber(best_consistency_.score()) + " vs " + FormatNumber(tracked_consistency.score()) +
             ") for " + std::to_string(better_.count()) + " updates over " + FormatNumber(better_.distance()) +

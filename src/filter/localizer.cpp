@@ -74,7 +74,9 @@ void Localizer::setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covaria
   state_ = tight ? LocalizationState::kTracking : LocalizationState::kConverging;
   kidnap_monitor_.reset();
   recovery_.stop();
+  expansion_trigger_.reset();
   inconsistent_seeds_in_row_ = 0;  // they disagreed with the estimate this pose replaces
+  correcting_seeds_in_row_ = 0;
   transition_reason_ = "pose given";
 }
 
@@ -146,6 +148,23 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
   const Eigen::Matrix3d combined = covariance + covariance_;
   *mahalanobis2 = d.dot(combined.ldlt().solve(d));
   if (!(*mahalanobis2 <= p.seed_consistency_chi2)) {
+    const double off_xy = std::hypot(d.x(), d.y()), off_yaw = std::fabs(d.z());
+    if (off_xy <= p.seed_correction_distance && off_yaw <= p.seed_correction_yaw) {
+      // Near: the tags correct a drifted estimate, persistently.
+      inconsistent_seeds_in_row_ = 0;
+      if (++correcting_seeds_in_row_ >= params_.kidnap.kidnap_seed_count) {
+        const int count = correcting_seeds_in_row_;
+        setPose(seed_now, covariance, p.seed_particles);
+        filter_.setParticleCeiling(p.seed_particles);
+        transition_reason_ = std::to_string(count) + " tag seeds in a row " + FormatNumber(off_xy) + " m / " +
+                             FormatNumber(off_yaw * 180.0 / M_PI) +
+                             " deg from the estimate: re-seeded while tracking (a correction, not a kidnap)";
+        correcting_seeds_in_row_ = 0;
+        return SeedOutcome::kSeeded;
+      }
+      return SeedOutcome::kInconsistent;
+    }
+    correcting_seeds_in_row_ = 0;
     ++inconsistent_seeds_in_row_;
     // A filter locked onto a wrong pose has a small spread; disagreeing tags
     // are the evidence variance cannot give.
@@ -161,6 +180,7 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
     return SeedOutcome::kInconsistent;
   }
   inconsistent_seeds_in_row_ = 0;
+  correcting_seeds_in_row_ = 0;
   if (p.seed_fusion == SeedFusion::kReweight) reweightBySeed(seed_now, covariance);
   return SeedOutcome::kConsistent;
 }
@@ -298,6 +318,42 @@ void Localizer::declareKidnapped(double stamp, const std::string& reason, ScanUp
   if (has_estimate_) recovery_.start(estimate_);
 }
 
+void Localizer::adoptRecoverySet() {
+  filter_.mutableParticles() = recovery_.particles();
+  filter_.mutableParticles().normalizeWeights();
+  filter_.setParticleCeiling(0);
+  recovery_.stop();
+  updateEstimate(odom_at_last_update_);
+}
+
+void Localizer::expandWhileTracking(const KidnapEvidence& e, ScanUpdate* result) {
+  const KidnapRecoveryParams& p = params_.recovery;
+  // Part of the monitor: kidnap_detection false is the plain filter.
+  if (!params_.kidnap.enabled || !recovery_.enabled() || !(p.expansion_conflict < 1.0)) return;
+  const bool verdict = kidnap_monitor_.scanVerdict(e);
+  if (!recovery_.active()) {
+    expansion_trigger_.update(e.scan_conflict > p.expansion_conflict, !verdict, e.travelled, e.rotated);
+    if (expansion_trigger_.reached(p.expansion_persistence, p.expansion_distance, 1.0)) {
+      expansion_trigger_.reset();
+      expansion_calm_.reset();
+      recovery_.start(estimate_, /*local_only=*/true);
+    }
+    return;
+  }
+  // Expanding: the same rule as the recovery, silently (the state stays TRACKING).
+  ScanConsistency tracked = result->consistency;
+  if (recovery_.update(sensor_model_.get(), beams_, field_, params_.kidnap.scan_fit_distance,
+                       params_.kidnap.max_scan_conflict, estimate_, tracked, e.travelled, e.rotated,
+                       params_.converged_sigma_xy, params_.converged_sigma_yaw)) {
+    adoptRecoverySet();
+    transition_reason_ = recovery_.reason();
+    result->expanded = true;
+    return;
+  }
+  expansion_calm_.update(e.scan_conflict <= p.expansion_conflict, !verdict, e.travelled, e.rotated);
+  if (expansion_calm_.reached(p.expansion_persistence, p.expansion_distance, 1.0)) recovery_.stop();
+}
+
 void Localizer::monitorKidnap(double stamp, double travelled, double rotated, ScanUpdate* result) {
   if (state_ != LocalizationState::kTracking && state_ != LocalizationState::kKidnapped) return;
   const ParticleSpread spread = filter_.spread();
@@ -312,7 +368,11 @@ void Localizer::monitorKidnap(double stamp, double travelled, double rotated, Sc
   evidence.travelled = travelled;
   evidence.rotated = rotated;
   if (state_ == LocalizationState::kTracking) {
-    if (kidnap_monitor_.update(evidence)) declareKidnapped(stamp, kidnap_monitor_.reason(), result);
+    if (kidnap_monitor_.update(evidence)) {
+      declareKidnapped(stamp, kidnap_monitor_.reason(), result);
+    } else {
+      expandWhileTracking(evidence, result);
+    }
     return;
   }
   // KIDNAPPED: a recovery hypothesis that explains the scans clearly better
@@ -322,11 +382,7 @@ void Localizer::monitorKidnap(double stamp, double travelled, double rotated, Sc
                        params_.kidnap.max_scan_conflict, estimate_,
                        result->consistency, travelled, rotated, params_.converged_sigma_xy,
                        params_.converged_sigma_yaw)) {
-    filter_.mutableParticles() = recovery_.particles();
-    filter_.mutableParticles().normalizeWeights();
-    filter_.setParticleCeiling(0);
-    recovery_.stop();
-    updateEstimate(odom_at_last_update_);
+    adoptRecoverySet();
     state_ = LocalizationState::kTracking;
     transition_reason_ = recovery_.reason();
     kidnap_monitor_.reset();

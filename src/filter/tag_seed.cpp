@@ -33,6 +33,12 @@ std::vector<std::string> ValidateTagSeedParams(const TagSeedParams& p) {
     errors.push_back("seed_min_sigma_yaw (" + FormatNumber(p.seed_min_sigma_yaw) +
                      ") must be >= 0 rad");
   }
+  if (!(p.seed_correction_distance >= 0.0) || !std::isfinite(p.seed_correction_distance)) {
+    errors.push_back("seed_correction_distance (" + FormatNumber(p.seed_correction_distance) + ") must be >= 0 m");
+  }
+  if (!(p.seed_correction_yaw >= 0.0) || !std::isfinite(p.seed_correction_yaw)) {
+    errors.push_back("seed_correction_yaw (" + FormatNumber(p.seed_correction_yaw) + ") must be >= 0 rad");
+  }
   if (!(p.seed_consistency_chi2 > 0.0)) {
     errors.push_back("seed_consistency_chi2 (" + FormatNumber(p.seed_consistency_chi2) +
                      ") must be > 0");

@@ -311,7 +311,7 @@ int main(int argc, char** argv) {
     // Every state change, as the node logs it (a replayed log shows the
     // kidnap monitor's false alarms, if any).
     tag_amcl::LocalizationState last_state = localizer.state();
-    int kidnaps = 0, recovered = 0, cleared = 0;
+    int kidnaps = 0, recovered = 0, cleared = 0, expanded = 0;
     const tag_amcl::BagRunSummary summary = tag_amcl::RunLocalizerOnBag(
         options, params, &localizer, [&](const tag_amcl::ScanRecord& r) {
           last_spread = localizer.spread();
@@ -323,6 +323,7 @@ int main(int argc, char** argv) {
           if (r.update.kidnap_declared) ++kidnaps;
           if (r.update.recovered) ++recovered;
           if (r.update.kidnap_cleared) ++cleared;
+          if (r.update.expanded) ++expanded;
           if (updates_csv && r.update.filter_updated) {
             const tag_amcl::ScanConsistency& c = r.update.consistency;
             std::snprintf(line, sizeof(line), "%.6f,%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f\n", r.stamp,
@@ -345,8 +346,8 @@ int main(int argc, char** argv) {
                 summary.scans_processed, summary.scans_without_odometry);
     std::printf("filter updates: %d, time in filter: %.2f s\n", summary.filter_updates,
                 summary.cpu_seconds_in_filter);
-    std::printf("kidnaps declared: %d (recovered by hypotheses %d, cleared %d)\n", kidnaps, recovered,
-                cleared);
+    std::printf("kidnaps declared: %d (recovered by hypotheses %d, cleared %d); local expansions %d\n", kidnaps,
+                recovered, cleared, expanded);
     std::printf("final: %zu particles, sigma x %.3f m, y %.3f m, yaw %.2f deg\n",
                 localizer.particles().size(), last_spread.sigma_x, last_spread.sigma_y,
                 last_spread.sigma_yaw * 180.0 / M_PI);

@@ -2,7 +2,7 @@
 // one process (no ROS master), faster than real time, one CSV row per scan:
 //   t,truth_x,truth_y,truth_yaw,has_estimate,x,y,yaw,state,particles,
 //   sigma_x,sigma_y,sigma_yaw,updated,seed,scan_fit,scan_conflict,scan_support,
-//   kidnap_declared,fell_back,recovered,kidnap_cleared,reason
+//   kidnap_declared,fell_back,recovered,kidnap_cleared,expanded,reason
 // and with --landmarks (the landmark plugin's core added to the localizer,
 // fed the omnicamera frames) four more columns:
 //   lines,points,heading_hint,heading_offset
@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
       if (!csv) throw std::runtime_error("cannot write " + output_path);
       csv << "t,truth_x,truth_y,truth_yaw,has_estimate,x,y,yaw,state,particles,sigma_x,sigma_y,"
              "sigma_yaw,updated,seed,scan_fit,scan_conflict,scan_support,kidnap_declared,fell_back,recovered,"
-             "kidnap_cleared,reason"
+             "kidnap_cleared,expanded,reason"
           << (options.use_landmarks ? ",lines,points,heading_hint,heading_offset" : "") << "\n";
     }
     tag_amcl::SimulatedRun run(scenario, node.localizer, tag_map, options);
@@ -229,13 +229,14 @@ int main(int argc, char** argv) {
     char line[512];
     run.run([&](const tag_amcl::RunRow& r) {
       if (!csv.is_open()) return;
-      std::snprintf(line, sizeof(line), "%.4f,%.5f,%.5f,%.6f,%d,%.5f,%.5f,%.6f,%s,%zu,%.5f,%.5f,%.6f,%d,%s,%.4f,%.4f,%.4f,%d,%d,%d,%d,",
+      std::snprintf(line, sizeof(line), "%.4f,%.5f,%.5f,%.6f,%d,%.5f,%.5f,%.6f,%s,%zu,%.5f,%.5f,%.6f,%d,%s,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,",
                     r.t, r.truth.x, r.truth.y, r.truth.yaw, r.has_estimate ? 1 : 0, r.estimate.x,
                     r.estimate.y, r.estimate.yaw, tag_amcl::ToString(r.state).c_str(), r.particles,
                     r.spread.sigma_x, r.spread.sigma_y, r.spread.sigma_yaw, r.filter_updated ? 1 : 0,
                     r.seed_applied ? tag_amcl::ToString(r.seed_outcome).c_str() : "", r.scan_fit,
                     r.scan_conflict, r.scan_support, r.kidnap_declared ? 1 : 0,
-                    r.fell_back_to_global ? 1 : 0, r.recovered ? 1 : 0, r.kidnap_cleared ? 1 : 0);
+                    r.fell_back_to_global ? 1 : 0, r.recovered ? 1 : 0, r.kidnap_cleared ? 1 : 0,
+                    r.expanded ? 1 : 0);
       csv << line << Csv(r.reason);
       if (options.use_landmarks) {
         std::snprintf(line, sizeof(line), ",%d,%d,%d,%.6f", r.landmark_lines, r.landmark_points, r.heading_hint ? 1 : 0,

@@ -300,6 +300,9 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   const ScanUpdate update = localizer_->processScan(odom_pose, scan);
   if (update.seed_applied) reportSeedOutcome(update);
   if (update.filter_updated) last_consistency_ = update.consistency;
+  if (update.expanded) {
+    ROS_INFO("tag_amcl: %s (%zu particles)", localizer_->transitionReason().c_str(), localizer_->particles().size());
+  }
   if (update.fell_back_to_global) {
     ROS_WARN("tag_amcl: %s (%zu particles)", localizer_->transitionReason().c_str(),
              localizer_->particles().size());

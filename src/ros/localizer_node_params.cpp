@@ -91,6 +91,9 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   r->get("kidnap_recovery_switch_margin", &rc.switch_margin);
   r->get("kidnap_recovery_switch_persistence", &rc.switch_persistence);
   r->get("kidnap_recovery_switch_distance", &rc.switch_distance);
+  r->get("kidnap_expansion_conflict", &rc.expansion_conflict);
+  r->get("kidnap_expansion_persistence", &rc.expansion_persistence);
+  r->get("kidnap_expansion_distance", &rc.expansion_distance);
 
   // Tag seeds (tag_localizer_node's tag_seed).
   r->get("use_tag_seeds", &l.seeding.use_tag_seeds);
@@ -98,6 +101,8 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   r->get("seed_min_sigma_xy", &l.seeding.seed_min_sigma_xy);
   r->get("seed_min_sigma_yaw", &l.seeding.seed_min_sigma_yaw);
   r->get("seed_consistency_chi2", &l.seeding.seed_consistency_chi2);
+  r->get("seed_correction_distance", &l.seeding.seed_correction_distance);
+  r->get("seed_correction_yaw", &l.seeding.seed_correction_yaw);
   std::string fusion = ToString(l.seeding.seed_fusion);
   if (r->get("seed_fusion", &fusion) && !ParseSeedFusion(fusion, &l.seeding.seed_fusion)) {
     errors->push_back("seed_fusion '" + fusion + "' is not one of none, reweight");

@@ -207,7 +207,8 @@ def scan_fit_distribution(path, title, nominal_fits, kidnapped_fits, threshold, 
     if len(kidnapped_fits):
         ax.hist(kidnapped_fits, bins=bins, density=True, alpha=0.6, color="tab:red",
                 label="after a kidnap, before KIDNAPPED (%d)" % len(kidnapped_fits))
-    ax.axvline(threshold, color="k", ls="--", lw=1, label="kidnap_min_scan_fit = %g (used)" % threshold)
+    ax.axvline(threshold, color="k", ls="--", lw=1,
+               label="legacy kidnap_min_scan_fit = %g (off by default since issue 12)" % threshold)
     if suggested is not None and abs(suggested - threshold) > 1e-9:
         ax.axvline(suggested, color="tab:purple", ls=":", lw=1.5, label="%g (midpoint of the margin)" % suggested)
     ax.set_yscale("log")

@@ -2,7 +2,7 @@
 
 Columns: t, truth_x, truth_y, truth_yaw, has_estimate, x, y, yaw, state,
 particles, sigma_x, sigma_y, sigma_yaw, updated, seed, scan_fit, scan_conflict,
-scan_support, kidnap_declared, fell_back, recovered, kidnap_cleared, reason
+scan_support, kidnap_declared, fell_back, recovered, kidnap_cleared, expanded, reason
 (src/nodes/tag_amcl_sim_run_main.cpp).
 """
 
@@ -20,7 +20,7 @@ INTS = ("has_estimate", "particles", "updated", "kidnap_declared", "fell_back")
 # Columns since issue 12 (scan consistency, recovery); typed when present, so
 # CSVs written before them still load.
 OPTIONAL_FLOATS = ("scan_conflict", "scan_support")
-OPTIONAL_INTS = ("recovered", "kidnap_cleared")
+OPTIONAL_INTS = ("recovered", "kidnap_cleared", "expanded")
 # A truth step longer than this between two scans is a teleport (the robot
 # drives at most ~1 m/s, scans come at 12.5 Hz).
 TELEPORT_STEP = 0.5  # m

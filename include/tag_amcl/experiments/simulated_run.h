@@ -69,6 +69,7 @@ struct RunRow {
   bool fell_back_to_global = false;
   bool recovered = false;      // a recovery hypothesis took over (KIDNAPPED -> TRACKING)
   bool kidnap_cleared = false; // the tracked pose fits again (KIDNAPPED -> TRACKING)
+  bool expanded = false;       // the local expansion replaced a drifted set (TRACKING)
   std::string reason;  // the localizer's transition reason
   // With use_landmarks, of this scan's filter update (zeros without one).
   int landmark_lines = 0, landmark_points = 0;

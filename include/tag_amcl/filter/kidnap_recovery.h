@@ -40,6 +40,13 @@ struct KidnapRecoveryParams {
   double switch_margin = 0.15;    // score of the alternative above the tracked one's
   int switch_persistence = 5;     // updates the alternative must stay better ...
   double switch_distance = 1.0;   // ... and m travelled (or 2 rad turned) meanwhile
+  // Local expansion while TRACKING (a drifting filter, e.g. odometry noise
+  // set too small): a scan conflict above expansion_conflict for
+  // expansion_persistence updates and expansion_distance starts the local
+  // share alone, silently; it replaces the set by the same rule. 1 disables.
+  double expansion_conflict = 0.1;
+  int expansion_persistence = 5;
+  double expansion_distance = 1.0;  // m (or 1 rad)
 };
 
 std::vector<std::string> ValidateKidnapRecoveryParams(const KidnapRecoveryParams& params);
@@ -52,8 +59,10 @@ class KidnapRecovery {
 
   bool enabled() const { return params_.particles > 0; }
   bool active() const { return active_; }
-  // Draws the hypotheses around `tracked` and over free space.
-  void start(const Pose2& tracked);
+  // Draws the hypotheses around `tracked` and over free space (local_only:
+  // around `tracked` alone, the local expansion).
+  void start(const Pose2& tracked, bool local_only = false);
+  bool localOnly() const { return local_only_; }
   void stop();
 
   void applyMotion(const MotionModel& model, const Pose2& odom_before, const Pose2& odom_now);
@@ -80,6 +89,7 @@ class KidnapRecovery {
   Rng rng_;
   std::unique_ptr<ParticleFilter> filter_;  // built on the first kidnap
   bool active_ = false;
+  bool local_only_ = false;
   Persistence better_;
   Pose2 best_;
   ScanConsistency best_consistency_;

@@ -62,6 +62,7 @@ struct ScanUpdate {
   bool kidnap_declared = false;     // the state became KIDNAPPED on this scan
   bool kidnap_cleared = false;      // KIDNAPPED -> TRACKING: the tracked pose fits again
   bool recovered = false;           // KIDNAPPED -> TRACKING: a recovery hypothesis replaced the set
+  bool expanded = false;            // TRACKING: the local expansion replaced a drifted set
   bool fell_back_to_global = false; // KIDNAPPED too long without a tag seed: global localization
   int reweighted = 0;               // reweighters that added evidence on this update
   bool heading_hint_applied = false;
@@ -145,6 +146,8 @@ class Localizer {
   bool applyHeadingHint(const ReweightContext& context);
   void monitorKidnap(double stamp, double travelled, double rotated, ScanUpdate* result);
   void declareKidnapped(double stamp, const std::string& reason, ScanUpdate* result);
+  void expandWhileTracking(const KidnapEvidence& evidence, ScanUpdate* result);
+  void adoptRecoverySet();
   void reweightBySeed(const Pose2& seed, const Eigen::Matrix3d& covariance);
 
   const LocalizerParams params_;
@@ -171,12 +174,15 @@ class Localizer {
   bool has_pending_seed_ = false;
   TagSeed pending_seed_;
   bool reseed_requested_ = false;
-  int inconsistent_seeds_in_row_ = 0;
+  int inconsistent_seeds_in_row_ = 0;  // far from the estimate: kidnap evidence
+  int correcting_seeds_in_row_ = 0;    // inconsistent but near: a tracking error
 
   std::vector<std::shared_ptr<ParticleReweighter>> reweighters_;
   KidnapMonitor kidnap_monitor_;
   KidnapRecovery recovery_;
   bool kidnapped_by_seeds_ = false;  // the tag seeds, not the scan, declared KIDNAPPED
+  Persistence expansion_trigger_;    // moderate scan conflict while TRACKING
+  Persistence expansion_calm_;       // the conflict back down while expanding
   double kidnapped_since_ = 0.0;  // scan stamp at which KIDNAPPED was declared
   std::string transition_reason_;
 };

@@ -41,6 +41,13 @@ struct TagSeedParams {
   // (chi-square, 3 dof, 99 %: 11.34).
   double seed_consistency_chi2 = 11.34;
   SeedFusion seed_fusion = SeedFusion::kNone;
+  // An inconsistent seed this close to the estimate (both limits) is a
+  // tracking error, not a kidnap: kidnap_seed_count of them in a row re-seed
+  // the set while TRACKING, without declaring KIDNAPPED (clutter pushes a
+  // laser-only estimate by decimetres; tags know better). 0: every
+  // inconsistent seed counts as kidnap evidence.
+  double seed_correction_distance = 0.5;  // m
+  double seed_correction_yaw = 0.35;      // rad (20 deg)
 };
 
 std::vector<std::string> ValidateTagSeedParams(const TagSeedParams& params);
