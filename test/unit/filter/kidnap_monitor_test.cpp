@@ -622,6 +622,47 @@ TEST_F(LocalizerKidnapTest, RecoveryHypothesesFindTheRobotWithoutTags) {
   EXPECT_TRUE(PoseNear(localizer.poseAt(here_ * turn(k - 1)), carried_to * turn(k - 1), 0.15, 0.1));
 }
 
+// Odometry with a heading bias of 0.08 rad per metre, the motion noise set
+// far too small to cover it: the plain filter (kidnap_detection false)
+// turns away and is lost; the local expansion sees the persistent conflict,
+// finds the pose that explains the scans and adopts it while the state
+// stays TRACKING, or, when the conflict rises faster than it acts, the
+// kidnap monitor's recovery hypotheses do. (A bias along the corridor would
+// not do: looking down a corridor, a pose further along fits as well.)
+TEST_F(LocalizerKidnapTest, ExpansionOrRecoveryRescuesAFilterWhoseOdometryNoiseIsTooSmall) {
+  params_.motion.alpha1 = params_.motion.alpha2 = params_.motion.alpha3 = params_.motion.alpha4 = 0.001;
+  params_.kidnap.persistence_distance = 0.5;
+  auto drive = [&](bool monitor, int* expansions) {
+    params_.kidnap.enabled = monitor;
+    Localizer localizer(params_, map_);
+    double stamp = 0.0;
+    const Pose2 start(1.0, 2.0, 0.0);
+    startTracking(&localizer, start, &stamp);
+    *expansions = 0;
+    Pose2 truth = start, odom = start;
+    for (int k = 1; k <= 200; ++k) {
+      truth = truth * Pose2(0.05, 0.0, 0.0);
+      odom = odom * Pose2(0.05, 0.0, 0.004);
+      const ScanUpdate u = localizer.processScan(odom, scanAt(truth, stamp));
+      stamp += 0.1;
+      if (u.expanded || u.recovered) ++*expansions;
+      EXPECT_FALSE(u.kidnap_declared && !monitor);
+    }
+    const Pose2 estimate = localizer.poseAt(odom);
+    return std::hypot(estimate.x - truth.x, estimate.y - truth.y);
+  };
+  int expansions_off = 0, expansions_on = 0;
+  const double error_off = drive(false, &expansions_off);
+  const double error_on = drive(true, &expansions_on);
+  std::printf("odometry heading bias, alphas 0.001: plain filter %.3f m, with the monitor %.3f m (%d rescues)\n",
+              error_off, error_on, expansions_on);
+  EXPECT_EQ(expansions_off, 0);
+  EXPECT_GT(expansions_on, 0);
+  EXPECT_GT(error_off, 1.0);
+  EXPECT_LT(error_on, 0.5);
+  EXPECT_LT(error_on, 0.2 * error_off);
+}
+
 // A few scans that contradict the pose (a transient), then the right scans
 // again: KIDNAPPED, then cleared, and the tracked set was never replaced.
 TEST_F(LocalizerKidnapTest, AFalseAlarmIsClearedAndKeepsTheTrackedPose) {

@@ -470,6 +470,38 @@ TEST_F(LocalizerSeedTest, InconsistentSeedsInARowDeclareKidnappedThenTheNextSeed
   EXPECT_TRUE(PoseNear(localizer.poseAt(truth_), elsewhere_, 0.03, 0.02));
 }
 
+// Tags 0.25 m / 3 deg from a tight estimate: the estimate drifted (clutter,
+// odometry), the robot was not carried away. Two such seeds in a row re-seed
+// the set and the state stays TRACKING: no KIDNAPPED for a correction.
+TEST_F(LocalizerSeedTest, NearInconsistentSeedsCorrectTheEstimateWithoutKidnapped) {
+  Localizer localizer(params_, map_);
+  startTracking(&localizer);
+  const Pose2 corrected = truth_ * Pose2(0.25, 0.0, 0.05);
+  const TagSeed near = MakeSeed(corrected, Sigmas(0.03, 0.02), truth_);
+  localizer.submitTagSeed(near);
+  ScanUpdate u = localizer.processScan(truth_, scanAt(truth_));
+  EXPECT_EQ(u.seed_outcome, SeedOutcome::kInconsistent);
+  EXPECT_GT(u.seed_mahalanobis2, params_.seeding.seed_consistency_chi2);
+  EXPECT_EQ(localizer.inconsistentSeedsInRow(), 0);  // not kidnap evidence
+  localizer.submitTagSeed(near);
+  u = localizer.processScan(truth_, scanAt(truth_));
+  EXPECT_EQ(u.seed_outcome, SeedOutcome::kSeeded);
+  EXPECT_FALSE(u.kidnap_declared);
+  EXPECT_EQ(localizer.state(), LocalizationState::kTracking);
+  EXPECT_TRUE(Contains(localizer.transitionReason(), "re-seeded while tracking (a correction, not a kidnap)"))
+      << localizer.transitionReason();
+  EXPECT_EQ(localizer.particles().size(), 300u);
+  EXPECT_TRUE(PoseNear(ComputeSampleStats(localizer.particles()).mean, corrected, 0.015, 0.01));
+  // With the correction off, the same seeds are kidnap evidence again.
+  params_.seeding.seed_correction_distance = 0.0;
+  Localizer strict(params_, map_);
+  startTracking(&strict);
+  strict.submitTagSeed(near);
+  strict.processScan(truth_, scanAt(truth_));
+  strict.submitTagSeed(near);
+  EXPECT_TRUE(strict.processScan(truth_, scanAt(truth_)).kidnap_declared);
+}
+
 TEST_F(LocalizerSeedTest, AConsistentSeedResetsTheCount) {
   Localizer localizer(params_, map_);
   startTracking(&localizer);
