@@ -25,6 +25,7 @@ TOOLS = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, TOOLS)
 
 from tag_amcl_tools import InputFileError  # noqa: E402
+from tag_amcl_tools.bag_rewrite import rewrite_bag  # noqa: E402
 
 MIN_WIDTH, MAX_WIDTH = 0.3, 0.6   # m, a person to a pallet
 MIN_RANGE = 0.4                   # m, nearest an object stands to the laser
@@ -111,26 +112,19 @@ def main(argv=None):
     parser.add_argument("--scan-topic", default="/scan")
     args = parser.parse_args(argv)
     try:
-        import rosbag  # Debian's python3-rosbag
-        if not os.path.isfile(args.input):
-            raise InputFileError(f"{args.input}: no such bag")
         clutter = ScanCluttering(args.fraction, args.seed)
-        scans = 0
-        total_share = 0.0
-        try:
-            inbag = rosbag.Bag(args.input)
-        except Exception as e:  # rosbag raises its own exception types
-            raise InputFileError(f"{args.input}: cannot read the bag: {e}")
-        with inbag, rosbag.Bag(args.output, "w") as outbag:
-            for topic, msg, t in inbag.read_messages():
-                if topic == args.scan_topic:
-                    ranges, shortened = clutter.apply(
-                        list(msg.ranges), msg.angle_min, msg.angle_increment, msg.range_min,
-                        msg.range_max, msg.header.stamp.to_sec())
-                    msg.ranges = ranges
-                    scans += 1
-                    total_share += shortened / max(1, len(ranges))
-                outbag.write(topic, msg, t)
+        counts = {"scans": 0, "share": 0.0}
+
+        def change(topic, msg):
+            if topic != args.scan_topic:
+                return
+            ranges, shortened = clutter.apply(list(msg.ranges), msg.angle_min, msg.angle_increment,
+                                              msg.range_min, msg.range_max, msg.header.stamp.to_sec())
+            msg.ranges = ranges
+            counts["scans"] += 1
+            counts["share"] += shortened / max(1, len(ranges))
+        rewrite_bag(args.input, args.output, change)
+        scans, total_share = counts["scans"], counts["share"]
         if scans == 0:
             raise InputFileError(f"{args.input}: no messages on {args.scan_topic}")
         print(f"{scans} scans, {100.0 * total_share / scans:.1f} % of the beams shortened on average "

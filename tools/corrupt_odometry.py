@@ -26,6 +26,7 @@ TOOLS = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, TOOLS)
 
 from tag_amcl_tools import InputFileError  # noqa: E402
+from tag_amcl_tools.bag_rewrite import rewrite_bag  # noqa: E402
 
 
 def yaw_of(q):
@@ -77,31 +78,25 @@ def main(argv=None):
     ap.add_argument("--base-frame", default="base_link")
     args = ap.parse_args(argv)
     try:
-        import rosbag  # Debian's python3-rosbag
-        if not os.path.isfile(args.input):
-            raise InputFileError(f"{args.input}: no such bag")
         tf_corruption = OdometryCorruption(args.scale, args.rotation_scale, args.yaw_per_m)
         odom_corruption = OdometryCorruption(args.scale, args.rotation_scale, args.yaw_per_m)
-        changed = 0
-        try:
-            inbag = rosbag.Bag(args.input)
-        except Exception as e:  # rosbag raises its own exception types
-            raise InputFileError(f"{args.input}: cannot read the bag: {e}")
-        with inbag, rosbag.Bag(args.output, "w") as outbag:
-            for topic, msg, t in inbag.read_messages():
-                if topic == "/tf":
-                    for tr in msg.transforms:
-                        if (tr.header.frame_id.lstrip("/") == args.odom_frame and
-                                tr.child_frame_id.lstrip("/") == args.base_frame):
-                            r = tr.transform
-                            set_pose(r.translation, r.rotation,
-                                     tf_corruption.apply(r.translation.x, r.translation.y, yaw_of(r.rotation)))
-                            changed += 1
-                elif topic == "/odom":
-                    p = msg.pose.pose
-                    set_pose(p.position, p.orientation, odom_corruption.apply(p.position.x, p.position.y,
-                                                                                yaw_of(p.orientation)))
-                outbag.write(topic, msg, t)
+        counts = {"changed": 0}
+
+        def change(topic, msg):
+            if topic == "/tf":
+                for tr in msg.transforms:
+                    if (tr.header.frame_id.lstrip("/") == args.odom_frame and
+                            tr.child_frame_id.lstrip("/") == args.base_frame):
+                        r = tr.transform
+                        set_pose(r.translation, r.rotation,
+                                 tf_corruption.apply(r.translation.x, r.translation.y, yaw_of(r.rotation)))
+                        counts["changed"] += 1
+            elif topic == "/odom":
+                p = msg.pose.pose
+                set_pose(p.position, p.orientation,
+                         odom_corruption.apply(p.position.x, p.position.y, yaw_of(p.orientation)))
+        rewrite_bag(args.input, args.output, change)
+        changed = counts["changed"]
         if changed == 0:
             raise InputFileError(f"{args.input}: no {args.odom_frame} -> {args.base_frame} transform on /tf")
         print(f"{changed} odometry poses corrupted (scale {args.scale}, rotation scale {args.rotation_scale}, "

@@ -23,8 +23,8 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus, TagDetectionArray
 
-from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, play_bag, pose_error,
-                             subscriber_count, truth_at, wait_until, write_sim_bag)
+from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, assert_final_pose, play_bag,
+                             subscriber_count, wait_until, write_sim_bag)
 
 KIDNAP_TIME = SCENARIO_START_TIME + 21.0
 BAG_SECONDS = 45.0
@@ -92,14 +92,7 @@ class KidnapTest(unittest.TestCase):
         self.assertLessEqual(tracking[0], t_seed + MAX_RECOVERY_DELAY)
 
     def test_30_final_pose(self):
-        pose = self.poses.last()
-        self.assertIsNotNone(pose)
-        truth = truth_at(self.truth, pose.header.stamp)
-        self.assertIsNotNone(truth, "no ground truth at the last pose's stamp")
-        xy, yaw = pose_error(pose, truth)
-        rospy.loginfo("final pose error %.4f m, %.3f deg", xy, math.degrees(yaw))
-        self.assertLessEqual(xy, MAX_XY_ERROR)
-        self.assertLessEqual(yaw, MAX_YAW_ERROR)
+        assert_final_pose(self, self.poses, self.truth, MAX_XY_ERROR, MAX_YAW_ERROR)
 
 
 if __name__ == "__main__":

@@ -635,3 +635,17 @@ def pose_error(pose_msg, truth):
     p = pose_msg.pose.pose
     return (math.hypot(p.position.x - truth[0], p.position.y - truth[1]),
             abs(angle_diff(yaw_of(p.orientation), truth[2])))
+
+
+def assert_final_pose(test, pose_log, truth_log, max_xy, max_yaw):
+    """The last pose of pose_log is within max_xy (m) and max_yaw (rad) of the
+    ground truth at its stamp; logs the error."""
+    import rospy
+    pose = pose_log.last()
+    test.assertIsNotNone(pose)
+    truth = truth_at(truth_log, pose.header.stamp)
+    test.assertIsNotNone(truth, "no ground truth at the last pose's stamp")
+    xy, yaw = pose_error(pose, truth)
+    rospy.loginfo("final pose error %.4f m, %.3f deg", xy, math.degrees(yaw))
+    test.assertLessEqual(xy, max_xy)
+    test.assertLessEqual(yaw, max_yaw)
