@@ -184,6 +184,7 @@ def waypoints(points):
 
 
 def sensors_block(camera=True, camera_rate=30.0, omnicam=True, omnicam_rate=10.0, laser_max_range=None,
+                  odometry_error=(1.01, 0.995, 0.002),
                   camera_comment=None):
     lines = ["laser:        # SICK S300: 270 deg, 0.5 deg steps (541 beams)",
              "  frame_id: laser",
@@ -204,9 +205,9 @@ def sensors_block(camera=True, camera_rate=30.0, omnicam=True, omnicam_rate=10.0
               "  rate: 50.0",
               "  wheel_slip_variance: 0.001",
               "  wheel_scale: [1.0, 1.0, 1.0]",
-              "  translation_scale: 1.01",
-              "  rotation_scale: 0.995",
-              "  yaw_drift_rate: 0.002",
+              "  translation_scale: %s" % fmt(odometry_error[0]),
+              "  rotation_scale: %s" % fmt(odometry_error[1]),
+              "  yaw_drift_rate: %s" % fmt(odometry_error[2]),
               "camera:       # Logitech C920 at 1280x720"]
     if camera_comment:
         lines += ["  # " + camera_comment]
@@ -517,6 +518,15 @@ def main():
         write(os.path.join(ROOT, "scenarios", name + ".yaml"),
               scenario_yaml(world, robot, events, sensors, duration, name=name, note=note),
               args.check, changed)
+    # A worn robot: odometry 10 % long, 10 % short in rotation, turning 0.1 rad/s while it moves
+    # (for alphas set too small, issue 12).
+    world, robot, _, _, _ = factory()
+    write(os.path.join(ROOT, "scenarios", "factory_odometry_bias.yaml"),
+          scenario_yaml(world, robot, [], sensors_block(odometry_error=(1.1, 0.9, 0.1)), 60.0,
+                        name="factory_odometry_bias",
+                        note=["Variant: the odometry 10 % long, 10 % short in rotation and drifting 0.1 rad/s",
+                              "in yaw while moving (a worn robot): for odometry noise set too small."]),
+          args.check, changed)
     for name, make, note, events, duration in CLUTTER_VARIANTS:
         world, robot, _, sensors, _ = make()
         write(os.path.join(ROOT, "scenarios", name + ".yaml"),
