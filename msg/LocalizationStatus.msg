@@ -23,3 +23,8 @@ float64 scan_conflict   # fraction of the beams reaching the map that pass throu
 float64 scan_support    # fraction of the scored beams that reach the map (1 - share ending short: clutter)
 bool recovery_active    # recovery hypotheses are searching beside the tracked set (KIDNAPPED)
 uint32 inconsistent_seeds  # tag seeds in a row that disagreed with the estimate
+float64 camera_time_offset  # s added to tag seed stamps for the odometry lookup (the estimate once it reports, else the parameter)
+bool camera_time_offset_estimated  # the estimator (seed yaw residuals vs yaw rate while TRACKING) reports
+float64 camera_time_offset_estimate  # s, its estimate (0 until it reports)
+float64 camera_time_offset_sigma     # s, the estimate's standard deviation (-1 until it reports)
+uint32 camera_time_offset_samples    # seeds the estimator has accepted

@@ -176,7 +176,7 @@ def waypoints(points):
 
 
 def sensors_block(camera=True, camera_rate=30.0, omnicam=True, omnicam_rate=10.0, laser_max_range=None,
-                  camera_comment=None):
+                  camera_comment=None, camera_timing=None):
     lines = ["laser:        # SICK S300: 270 deg, 0.5 deg steps (541 beams)",
              "  frame_id: laser",
              "  mount: {xyz: [0.12, 0.0, 0.2], rpy: [0.0, 0.0, 0.0]}",
@@ -213,8 +213,12 @@ def sensors_block(camera=True, camera_rate=30.0, omnicam=True, omnicam_rate=10.0
               "  noise_sigma: 2.0",
               "  tag_supersampling: 8",
               "  edge_samples: 3",
-              "  motion_blur: {exposure: 0.0, samples: 4}",
-              "omnicam:      # camera under a hyperbolic mirror, looking up",
+              "  motion_blur: {exposure: 0.0, samples: 4}"]
+    if camera_timing:
+        lines += ["  latency: %s          # s, exposure -> stamp (usb_cam stamps on arrival)" % fmt(camera_timing[0]),
+                  "  latency_jitter: %s   # s, standard deviation" % fmt(camera_timing[1]),
+                  "  rolling_shutter: %s  # s, first to last row" % fmt(camera_timing[2])]
+    lines += ["omnicam:      # camera under a hyperbolic mirror, looking up",
               "  enabled: %s" % fmt(omnicam),
               "  calibration: ../config/cameras/omnicam.yaml",
               "  frame_id: omnicam_link",
@@ -372,6 +376,50 @@ def distance_sweep():
     return w, waypoints(path), [], sensors, t
 
 
+# Assumed Robotino top speeds for the camera timing scenario (issue 12, item 4).
+TOP_SPEED = 1.0      # m/s
+TOP_YAW_RATE = 1.5   # rad/s
+
+
+def factory_latency():
+    """The factory hall, a closed lap at top speed with turns on the spot, and a
+    USB camera's timing: 100 +- 20 ms latency, 30 ms rolling shutter."""
+    w, _, events, _, _ = factory()
+    v, wz = TOP_SPEED, TOP_YAW_RATE
+    full, quarter = 2.0 * math.pi / wz, 0.5 * math.pi / wz
+
+    def turn(sign, duration):
+        return "    - [%.6f, 0.0, 0.0, %.6f]" % (duration, sign * wz)
+
+    def move(duration, vx, vy):
+        return "    - [%.6f, %.6f, %.6f, 0.0]" % (duration, vx, vy)
+
+    lap = [turn(1, full),          # at (4, 3) facing M6 (south): a full turn on the spot
+           move(6.0, 0.0, v),      # strafe east to (10, 3), still facing M6 then M5
+           turn(-1, full),         # facing M5: a full turn the other way
+           turn(1, quarter),       # face east (M4)
+           move(2.0, 0.0, v),      # strafe north to (10, 5)
+           move(1.0, v, 0.0),      # forward to (11, 5), 2 m from M4
+           turn(1, full),
+           turn(1, quarter),       # face north (M3)
+           move(2.0, v, 0.0),      # forward to (11, 7), 2 m from M3
+           move(8.0, 0.0, v),      # strafe west to (3, 7) past M3, M2, M1
+           turn(-1, full),         # facing M1
+           turn(1, quarter),       # face west (M0)
+           move(2.0, 0.0, v),      # strafe south to (3, 5), 2 m from M0
+           turn(1, full),
+           move(2.0, 0.0, v),      # strafe south to (3, 3)
+           turn(1, quarter),       # face south (M6)
+           move(1.0, 0.0, v)]      # strafe east back to (4, 3)
+    laps = 6
+    robot = ["velocity:     # %d closed laps at %g m/s and %g rad/s (turns on the spot), %.1f s each"
+             % (laps, v, wz, 5 * full + 4 * quarter + 24.0),
+             "  start: [4.0, 3.0, \"-90deg\"]",
+             "  commands:   # [duration (s), vx (m/s), vy (m/s), wz (rad/s)]"] + lap * laps
+    sensors = sensors_block(camera_timing=(0.1, 0.02, 0.03))
+    return w, robot, events, sensors, 300.0
+
+
 WORLDS = [factory, trap, corridor, distance_sweep]
 
 # Scenarios that reuse a world (and its map) with other events:
@@ -396,6 +444,12 @@ VARIANTS = [
       {"type": "kidnap", "t": 20.0, "path_time": 22.0},
       {"type": "kidnap", "t": 30.0, "path_time": 1.0},
       {"type": "kidnap", "t": 45.0, "path_time": 53.0}], 55.0),
+    ("factory_latency", factory_latency,
+     ["Variant: six closed laps at the Robotino's (assumed) top speeds, 1 m/s and",
+      "1.5 rad/s, with full turns on the spot in front of the machines, and the",
+      "camera of a USB driver: stamped 100 +- 20 ms after the exposure, rolling",
+      "shutter 30 ms (issue 12, item 4; tools/camera_timing_experiment.py)."],
+     [], 300.0),
 ]
 ROBOT_RADIUS = 0.23  # m, Robotino's footprint
 

@@ -18,6 +18,9 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// s: a seed's speed and yaw rate come from odometry this far either side of its exposure (as the node).
+constexpr double kSeedMotionHalfWindow = 0.02;
+
 // Odometry between two 50 Hz samples, as tf interpolates it.
 Pose2 Interpolate(const Pose2& a, const Pose2& b, double f) {
   return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), NormalizeAngle(a.yaw + f * AngleDiff(b.yaw, a.yaw))};
@@ -43,6 +46,7 @@ struct SimulatedRun::Impl : public SimulatorSink {
   RunCounts counts;
   cv::Mat pending_frame;
   double pending_frame_t = 0.0;
+  double pending_frame_exposure_t = 0.0;
   const std::function<void(const RunRow&)>* on_row = nullptr;
 
   Impl(Scenario s, const LocalizerParams& params, TagMap tag_map, const SimulatedRunOptions& o)
@@ -147,6 +151,7 @@ struct SimulatedRun::Impl : public SimulatorSink {
     ++counts.camera_frames;
     pending_frame = image.image.clone();
     pending_frame_t = simulator.timeOf(image.stamp);
+    pending_frame_exposure_t = simulator.timeOf(image.exposure_stamp);
     processPendingFrame();
   }
 
@@ -170,7 +175,16 @@ struct SimulatedRun::Impl : public SimulatorSink {
     }
     if (pending_frame.empty()) return;
     TagSeed seed;
-    if (!odometryAt(pending_frame_t, &seed.odom_at_stamp)) return;
+    // As the node: odometry at image stamp + camera_time_offset (or its estimate).
+    seed.applied_time_offset = localizer.cameraTimeOffset();
+    const double exposure = pending_frame_t + seed.applied_time_offset;
+    if (!odometryAt(exposure, &seed.odom_at_stamp)) return;
+    // The odometry after the exposure: wait for it (tf would too).
+    Pose2 before, after;
+    if (!odometryAt(exposure + kSeedMotionHalfWindow, &after)) return;
+    if (odometryAt(exposure - kSeedMotionHalfWindow, &before)) {
+      SetSeedMotion(before, after, 2.0 * kSeedMotionHalfWindow, &seed);
+    }
     const Clock::time_point start = Clock::now();
     const TagFrameResult result = tags->process(pending_frame, camera_optical_in_base);
     counts.tag_processing_seconds += SecondsSince(start);
@@ -178,6 +192,7 @@ struct SimulatedRun::Impl : public SimulatorSink {
     if (!result.tags.empty()) ++counts.frames_with_tags;
     if (!result.solution.ok) return;
     ++counts.seeds;
+    counts.seed_exposure_offset_sum += pending_frame_exposure_t - pending_frame_t;
     seed.base_in_map = result.solution.base_in_map;
     seed.covariance = result.solution.covariance;
     localizer.submitTagSeed(seed);
@@ -232,6 +247,13 @@ struct SimulatedRun::Impl : public SimulatorSink {
     row.recovered = update.recovered;
     row.kidnap_cleared = update.kidnap_cleared;
     row.reason = localizer.transitionReason();
+    row.seed_mahalanobis2 = update.seed_applied ? update.seed_mahalanobis2 : 0.0;
+    const CameraTimeOffsetEstimator& offset = localizer.cameraTimeOffsetEstimator();
+    row.camera_time_offset = localizer.cameraTimeOffset();
+    row.offset_estimated = offset.reporting();
+    row.offset_estimate = offset.reporting() ? offset.offset() : 0.0;
+    row.offset_sigma = offset.reporting() ? offset.offsetSigma() : -1.0;
+    row.offset_samples = offset.samples();
     if (landmarks && update.filter_updated) {
       const LandmarkUpdateStats& l = landmarks->lastUpdate();
       if (l.stamp == t) {

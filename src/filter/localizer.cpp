@@ -29,12 +29,16 @@ std::vector<std::string> ValidateLocalizerParams(const LocalizerParams& p) {
     errors.push_back("converged_sigma_xy and converged_sigma_yaw must be > 0");
   }
   for (auto& e : ValidateTagSeedParams(p.seeding)) errors.push_back(e);
+  for (auto& e : ValidateCameraTimeOffsetEstimatorParams(p.camera_time_offset_estimator)) errors.push_back(e);
   for (auto& e : ValidateKidnapMonitorParams(p.kidnap)) errors.push_back(e);
   for (auto& e : ValidateKidnapRecoveryParams(p.recovery)) errors.push_back(e);
   return errors;
 }
 
 namespace {
+
+// m: seeds further than this from the estimate do not feed the time offset estimator.
+constexpr double kMaxOffsetSeedDistance = 0.5;
 
 const LocalizerParams& Validated(const LocalizerParams& params) {
   const std::vector<std::string> errors = ValidateLocalizerParams(params);
@@ -52,6 +56,7 @@ Localizer::Localizer(const LocalizerParams& params, std::shared_ptr<const Occupa
       motion_model_(CreateMotionModel(params.motion)),
       sensor_model_(CreateSensorModel(params.laser, *map_, field_)),
       filter_(params.filter, *map_, &rng_),
+      offset_estimator_(params.camera_time_offset_estimator),
       kidnap_monitor_(params.kidnap),
       // Its own stream: the tracked set's draws do not depend on the recovery.
       recovery_(params.recovery, *map_, params.random_seed ^ 0x9e3779b97f4a7c15ULL) {
@@ -106,6 +111,13 @@ void Localizer::reset() {
   transition_reason_ = "reset";
 }
 
+double Localizer::cameraTimeOffset() const {
+  if (params_.seeding.estimate_camera_time_offset && offset_estimator_.reporting()) {
+    return offset_estimator_.offset();
+  }
+  return params_.seeding.camera_time_offset;
+}
+
 void Localizer::submitTagSeed(const TagSeed& seed) {
   pending_seed_ = seed;
   has_pending_seed_ = true;
@@ -143,7 +155,23 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
   const Pose2 estimate_now = poseAt(odom_pose);
   const Eigen::Vector3d d(seed_now.x - estimate_now.x, seed_now.y - estimate_now.y,
                           AngleDiff(seed_now.yaw, estimate_now.yaw));
-  const Eigen::Matrix3d combined = covariance + covariance_;
+  Eigen::Matrix3d timing = Eigen::Matrix3d::Zero();
+  if (seed.has_motion && std::isfinite(seed.yaw_rate) && std::isfinite(seed.vx) && std::isfinite(seed.vy)) {
+    // The seed's time is uncertain: the motion over that uncertainty is
+    // part of its error (same time error for position and yaw: rank one).
+    const bool estimated = p.estimate_camera_time_offset && offset_estimator_.reporting();
+    const double offset_sigma = estimated ? offset_estimator_.offsetSigma() : p.camera_time_offset_sigma;
+    const double sigma_t2 = p.seed_stamp_sigma * p.seed_stamp_sigma + offset_sigma * offset_sigma;
+    const double c = std::cos(seed.base_in_map.yaw), s = std::sin(seed.base_in_map.yaw);
+    const Eigen::Vector3d j(c * seed.vx - s * seed.vy, s * seed.vx + c * seed.vy, seed.yaw_rate);
+    timing = sigma_t2 * j * j.transpose();
+    // Near-certain position residuals only: a wrong tag solution or a real
+    // kidnap must not teach the estimator.
+    if (std::hypot(d.x(), d.y()) <= kMaxOffsetSeedDistance) {
+      offset_estimator_.add(d.z(), seed.yaw_rate, seed.applied_time_offset);
+    }
+  }
+  const Eigen::Matrix3d combined = covariance + timing + covariance_;
   *mahalanobis2 = d.dot(combined.ldlt().solve(d));
   if (!(*mahalanobis2 <= p.seed_consistency_chi2)) {
     ++inconsistent_seeds_in_row_;
@@ -161,7 +189,7 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
     return SeedOutcome::kInconsistent;
   }
   inconsistent_seeds_in_row_ = 0;
-  if (p.seed_fusion == SeedFusion::kReweight) reweightBySeed(seed_now, covariance);
+  if (p.seed_fusion == SeedFusion::kReweight) reweightBySeed(seed_now, covariance + timing);
   return SeedOutcome::kConsistent;
 }
 

@@ -6,6 +6,15 @@
 
 namespace tag_amcl {
 
+void SetSeedMotion(const Pose2& before, const Pose2& after, double dt, TagSeed* seed) {
+  if (!(dt > 0.0)) return;
+  const Pose2 step = Between(before, after);
+  seed->has_motion = true;
+  seed->vx = step.x / dt;
+  seed->vy = step.y / dt;
+  seed->yaw_rate = step.yaw / dt;
+}
+
 bool ParseSeedFusion(const std::string& name, SeedFusion* fusion) {
   if (name == "none") {
     *fusion = SeedFusion::kNone;
@@ -36,6 +45,16 @@ std::vector<std::string> ValidateTagSeedParams(const TagSeedParams& p) {
   if (!(p.seed_consistency_chi2 > 0.0)) {
     errors.push_back("seed_consistency_chi2 (" + FormatNumber(p.seed_consistency_chi2) +
                      ") must be > 0");
+  }
+  if (!(std::fabs(p.camera_time_offset) <= 1.0)) {
+    errors.push_back("camera_time_offset (" + FormatNumber(p.camera_time_offset) + ") must be within [-1, 1] s");
+  }
+  if (!(p.seed_stamp_sigma >= 0.0 && p.seed_stamp_sigma <= 1.0)) {
+    errors.push_back("seed_stamp_sigma (" + FormatNumber(p.seed_stamp_sigma) + ") must be in [0, 1] s");
+  }
+  if (!(p.camera_time_offset_sigma >= 0.0 && p.camera_time_offset_sigma <= 1.0)) {
+    errors.push_back("camera_time_offset_sigma (" + FormatNumber(p.camera_time_offset_sigma) +
+                     ") must be in [0, 1] s");
   }
   return errors;
 }

@@ -34,7 +34,7 @@ void Usage() {
          "         [--method proposed|classic|tracking] [--tag-params TAG.yaml] [--tag-map TAGS.yaml]\n"
          "         [--seed N] [--filter-seed N] [--duration S] [--camera-rate HZ] [--set key=value]...\n"
          "         [--landmarks PLUGIN.yaml|default] [--save-feature-map FEATURES.yaml]\n"
-         "         [--record-feature-map RECORDED.yaml]\n"
+         "         [--record-feature-map RECORDED.yaml] [--camera-timing]\n"
          "proposed: starts UNINITIALIZED and is seeded by dual tags; classic: uniform global\n"
          "localization at the first scan, LiDAR only; tracking: starts at the true pose.\n"
          "NODE.yaml holds tag_amcl_node parameters, TAG.yaml tag_localizer_node parameters\n"
@@ -46,7 +46,10 @@ void Usage() {
          "the world (with its vertical edges) unless landmarks.feature_map_file is set; the\n"
          "omnicamera comes from the scenario. --record-feature-map records one by driving: the\n"
          "scans' points and the point landmarks placed by the estimate while TRACKING, built with\n"
-         "the same cell_size/face_offset keys and saved at the end.\n";
+         "the same cell_size/face_offset keys and saved at the end.\n"
+         "--camera-timing appends the columns seed_mahalanobis2,camera_time_offset,offset_estimated,\n"
+         "offset_estimate,offset_sigma,offset_samples and prints the true camera time offset (the\n"
+         "seeds' mean exposure - stamp).\n";
 }
 
 // The landmark plugin's keys from --landmarks: a flat mapping of them, or a
@@ -99,6 +102,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides, landmark_overrides;
   long long seed = -1, filter_seed = -1;
   double duration = -1.0, camera_rate = -1.0;
+  bool camera_timing = false;
   for (int k = 1; k < argc; ++k) {
     const std::string arg = argv[k];
     auto next = [&](const char* name) -> std::string {
@@ -125,6 +129,7 @@ int main(int argc, char** argv) {
     } else if (arg == "--landmarks") landmarks_source = next("--landmarks");
     else if (arg == "--save-feature-map") save_feature_map = next("--save-feature-map");
     else if (arg == "--record-feature-map") record_feature_map = next("--record-feature-map");
+    else if (arg == "--camera-timing") camera_timing = true;
     else if (arg == "-h" || arg == "--help") {
       Usage();
       return 0;
@@ -222,7 +227,11 @@ int main(int argc, char** argv) {
       csv << "t,truth_x,truth_y,truth_yaw,has_estimate,x,y,yaw,state,particles,sigma_x,sigma_y,"
              "sigma_yaw,updated,seed,scan_fit,scan_conflict,scan_support,kidnap_declared,fell_back,recovered,"
              "kidnap_cleared,reason"
-          << (options.use_landmarks ? ",lines,points,heading_hint,heading_offset" : "") << "\n";
+          << (options.use_landmarks ? ",lines,points,heading_hint,heading_offset" : "")
+          << (camera_timing ? ",seed_mahalanobis2,camera_time_offset,offset_estimated,offset_estimate,offset_sigma,"
+                              "offset_samples"
+                            : "")
+          << "\n";
     }
     tag_amcl::SimulatedRun run(scenario, node.localizer, tag_map, options);
     const auto start = std::chrono::steady_clock::now();
@@ -240,6 +249,11 @@ int main(int argc, char** argv) {
       if (options.use_landmarks) {
         std::snprintf(line, sizeof(line), ",%d,%d,%d,%.6f", r.landmark_lines, r.landmark_points, r.heading_hint ? 1 : 0,
                       r.heading_offset);
+        csv << line;
+      }
+      if (camera_timing) {
+        std::snprintf(line, sizeof(line), ",%.3f,%.6f,%d,%.6f,%.6f,%d", r.seed_mahalanobis2, r.camera_time_offset,
+                      r.offset_estimated ? 1 : 0, r.offset_estimate, r.offset_sigma, r.offset_samples);
         csv << line;
       }
       csv << "\n";
@@ -260,6 +274,10 @@ int main(int argc, char** argv) {
                   c.omni_frames ? 1e3 * c.omni_frame_seconds / c.omni_frames : 0.0, c.landmark_reweighted,
                   c.filter_updates, c.heading_hints, c.filter_updates ? 1e3 * c.landmark_seconds / c.filter_updates : 0.0,
                   c.filter_updates ? 1e3 * c.filter_update_seconds / c.filter_updates : 0.0);
+    }
+    if (camera_timing) {
+      std::printf("tag_amcl_sim_run: camera timing: true offset (mean exposure - stamp of the seeds) %.6f s\n",
+                  c.seeds ? c.seed_exposure_offset_sum / c.seeds : 0.0);
     }
     if (!options.record_feature_map.empty()) {
       std::printf("tag_amcl_sim_run: recorded feature map %s: %d of %d updates (TRACKING), %zu surface points, "

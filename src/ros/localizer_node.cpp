@@ -15,6 +15,9 @@
 namespace tag_amcl {
 namespace {
 
+// s: a seed's speed and yaw rate come from odometry this far either side of its exposure.
+constexpr double kSeedMotionHalfWindow = 0.02;
+
 // amcl parameters that are accepted for drop-in compatibility but have no
 // effect here (no need to warn about them).
 const char* const kAcceptedAmclKeys[] = {"save_pose_rate", "restore_defaults", "bag_scan_period",
@@ -382,6 +385,12 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   status.scan_support = last_consistency_.support();
   status.recovery_active = localizer_->recovery().active();
   status.inconsistent_seeds = static_cast<uint32_t>(localizer_->inconsistentSeedsInRow());
+  const CameraTimeOffsetEstimator& offset = localizer_->cameraTimeOffsetEstimator();
+  status.camera_time_offset = localizer_->cameraTimeOffset();
+  status.camera_time_offset_estimated = offset.reporting();
+  status.camera_time_offset_estimate = offset.reporting() ? offset.offset() : 0.0;
+  status.camera_time_offset_sigma = offset.reporting() ? offset.offsetSigma() : -1.0;
+  status.camera_time_offset_samples = static_cast<uint32_t>(offset.samples());
   status_publisher_.publish(status);
 }
 
@@ -471,7 +480,10 @@ bool LocalizerNode::submitPendingSeed() {
   const ros::Time stamp = pending_seed_->header.stamp;
   TagSeed seed;
   std::string error;
-  if (!lookupOdomPose(stamp, &seed.odom_at_stamp, &error)) {
+  // The exposure time: image stamp + camera_time_offset (or its estimate).
+  seed.applied_time_offset = localizer_->cameraTimeOffset();
+  const ros::Time exposure = stamp + ros::Duration(seed.applied_time_offset);
+  if (!lookupOdomPose(exposure, &seed.odom_at_stamp, &error)) {
     // Odometry at the image stamp may not have arrived yet: retry with the
     // next scan, unless the seed is older than anything tf still holds.
     if ((ros::Time::now() - stamp).toSec() > params_.scan_tf_timeout) {
@@ -481,6 +493,16 @@ bool LocalizerNode::submitPendingSeed() {
       pending_seed_.reset();
     }
     return false;
+  }
+  // The motion at the exposure, from odometry around it (its speed and yaw
+  // rate turn the stamp's uncertainty into pose uncertainty).
+  Pose2 before, after;
+  std::string unused;
+  const ros::Duration half(kSeedMotionHalfWindow);
+  if (lookupOdomPose(exposure - half, &before, &unused) && lookupOdomPose(exposure + half, &after, &unused)) {
+    SetSeedMotion(before, after, 2.0 * kSeedMotionHalfWindow, &seed);
+  } else if (lookupOdomPose(exposure - half - half, &before, &unused)) {
+    SetSeedMotion(before, seed.odom_at_stamp, 2.0 * kSeedMotionHalfWindow, &seed);
   }
   seed.base_in_map = ToPose2(pending_seed_->pose.pose);
   seed.covariance = ToCovariance3(pending_seed_->pose.covariance);

@@ -80,8 +80,11 @@ CameraRenderer::CameraRenderer(const CameraRenderParams& params, const CameraCal
   light_ = Shading(l);
 }
 
-void CameraRenderer::renderTags(const Pose2& base_in_map, float* color, const float* depth) {
+void CameraRenderer::renderTags(const Pose2& base_in_map, float* color, const float* depth, int row_begin,
+                                int row_end) {
   const int w = model_.width(), h = model_.height(), cw = w + 1;
+  const int rb = std::max(0, row_begin), re = row_end < 0 ? h : std::min(h, row_end);
+  if (rb >= re) return;
   const int C = channels_;
   const Eigen::Isometry3d map_in_camera = (ToIsometry3(base_in_map) * optical_in_base_).inverse();
   const int n_ss = params_.tag_supersampling;
@@ -123,13 +126,13 @@ void CameraRenderer::renderTags(const Pose2& base_in_map, float* color, const fl
     if (behind == 4 * kSteps) continue;  // wholly behind the camera
     // Partly behind (the tag beside the lens): no usable projection, visit
     // every pixel.
-    int u0 = 0, u1 = w - 1, v0 = 0, v1 = h - 1;
+    int u0 = 0, u1 = w - 1, v0 = rb, v1 = re - 1;
     if (behind == 0) {
       if (u_hi < -1.0 || v_hi < -1.0 || u_lo > w || v_lo > h) continue;
       u0 = std::max(0, static_cast<int>(std::floor(u_lo)) - 2);
       u1 = std::min(w - 1, static_cast<int>(std::ceil(u_hi)) + 2);
-      v0 = std::max(0, static_cast<int>(std::floor(v_lo)) - 2);
-      v1 = std::min(h - 1, static_cast<int>(std::ceil(v_hi)) + 2);
+      v0 = std::max(rb, static_cast<int>(std::floor(v_lo)) - 2);
+      v1 = std::min(re - 1, static_cast<int>(std::ceil(v_hi)) + 2);
     }
     if (u0 > u1 || v0 > v1) continue;
 
@@ -246,6 +249,29 @@ void CameraRenderer::render(const std::vector<Pose2>& poses, Rng* rng, cv::Mat* 
     for (float& v : accum_) v *= inv;
     frame = accum_.data();
   }
+  finish(frame, rng, image);
+}
+
+void CameraRenderer::renderRollingShutter(const std::vector<Pose2>& band_poses, Rng* rng, cv::Mat* image) {
+  if (band_poses.empty()) throw std::invalid_argument("CameraRenderer::renderRollingShutter: no pose");
+  const int w = model_.width(), h = model_.height(), C = channels_;
+  color_.assign(static_cast<size_t>(w) * h * C, 0.0f);
+  depth_.assign(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());
+  const int bands = static_cast<int>(band_poses.size());
+  scene_->render(band_poses[bands / 2], C, color_.data(), depth_.data());
+  int edges = 0;
+  for (int b = 0; b < bands; ++b) {
+    const int begin = static_cast<int>(static_cast<int64_t>(h) * b / bands);
+    const int end = static_cast<int>(static_cast<int64_t>(h) * (b + 1) / bands);
+    renderTags(band_poses[b], color_.data(), depth_.data(), begin, end);
+    edges += last_tag_edges_;
+  }
+  last_tag_edges_ = edges;
+  finish(color_.data(), rng, image);
+}
+
+void CameraRenderer::finish(const float* frame, Rng* rng, cv::Mat* image) const {
+  const int w = model_.width(), h = model_.height(), C = channels_;
   image->create(h, w, C == 3 ? CV_8UC3 : CV_8UC1);
   const float gain = static_cast<float>(params_.gain);
   const float sigma = rng ? static_cast<float>(params_.noise_sigma) : 0.0f;

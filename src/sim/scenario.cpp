@@ -50,6 +50,21 @@ std::vector<std::string> ValidateScenario(const Scenario& s) {
       errors.push_back("sensors.camera.calibration: " + e);
     }
     append(ValidateCameraRenderParams(s.camera.render));
+    const CameraSimParams& c = s.camera;
+    if (!(c.latency >= 0.0 && c.latency <= 1.0)) {
+      errors.push_back("sensors.camera.latency (" + FormatNumber(c.latency) + ") must be in [0, 1] s");
+    }
+    if (!(c.latency_jitter >= 0.0 && c.latency_jitter <= 0.5)) {
+      errors.push_back("sensors.camera.latency_jitter (" + FormatNumber(c.latency_jitter) +
+                       ") must be in [0, 0.5] s");
+    }
+    if (!(c.rolling_shutter >= 0.0 && c.rolling_shutter < 1.0 / c.rate)) {
+      errors.push_back("sensors.camera.rolling_shutter (" + FormatNumber(c.rolling_shutter) +
+                       ") must be >= 0 s and shorter than a frame period (1 / rate)");
+    }
+    if (c.rolling_shutter > 0.0 && c.render.motion_blur_exposure > 0.0) {
+      errors.push_back("sensors.camera.rolling_shutter and motion_blur cannot be combined");
+    }
     if (s.camera.frame_id.empty() || s.camera.optical_frame_id.empty()) {
       errors.push_back("sensors.camera frame ids must not be empty");
     }

@@ -443,6 +443,9 @@ void ReadSensors(Reader& r, const std::string& base, std::vector<std::string>* e
     c.num("gain", &p.render.gain);
     c.num("noise_sigma", &p.render.noise_sigma);
     c.num("occlusion_tolerance", &p.render.occlusion_tolerance);
+    c.num("latency", &p.latency);
+    c.num("latency_jitter", &p.latency_jitter);
+    c.num("rolling_shutter", &p.rolling_shutter);
     if (c.has("motion_blur")) {
       Reader m = c.child("motion_blur");
       m.num("exposure", &p.render.motion_blur_exposure);

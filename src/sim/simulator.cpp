@@ -55,6 +55,8 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
     camera_ = std::make_unique<CameraRenderer>(scenario_.camera.render, scenario_.camera.calibration,
                                                optical_in_base, *world_);
     clocks_[kCamera] = {true, scenario_.camera.rate, start_ + SecondsToSimTime(scenario_.camera.time_offset), 0};
+    camera_timing_rng_.reseed(StreamSeed(seed, kCameraTimingStream));
+    clocks_[kCamera].delay = drawCameraDelay(std::numeric_limits<SimTime>::min());
   }
   if (scenario_.omnicam.enabled) {
     omnicam_ = std::make_unique<OmniCameraRenderer>(scenario_.omnicam.render, scenario_.omnicam.calibration,
@@ -67,9 +69,21 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
 SimTime Simulator::nextStamp() const {
   SimTime best = std::numeric_limits<SimTime>::max();
   for (const Clock& c : clocks_) {
-    if (c.enabled) best = std::min(best, c.stampOf(c.next));
+    if (c.enabled) best = std::min(best, c.nextSampleStamp());
   }
   return best;
+}
+
+SimTime Simulator::drawCameraDelay(SimTime previous) {
+  const CameraSimParams& p = scenario_.camera;
+  if (p.latency <= 0.0 && p.latency_jitter <= 0.0) return 0;
+  double latency = p.latency;
+  if (p.latency_jitter > 0.0) latency = std::max(0.0, latency + p.latency_jitter * camera_timing_rng_.gaussian());
+  const Clock& c = clocks_[kCamera];
+  SimTime delay = SecondsToSimTime(latency);
+  // Never before the frame in front of it.
+  if (previous != std::numeric_limits<SimTime>::min()) delay = std::max(delay, previous + 1 - c.stampOf(c.next));
+  return delay;
 }
 
 bool Simulator::droppedOut(const std::string& sensor, double t) const {
@@ -87,19 +101,21 @@ void Simulator::runUntil(SimTime until, SimulatorSink* sink) {
     for (int k = 0; k < kStreamCount; ++k) {
       const Clock& c = clocks_[k];
       if (!c.enabled) continue;
-      const SimTime s = c.stampOf(c.next);
+      const SimTime s = c.nextSampleStamp();
       if (s < best_stamp) {  // strict: ties go to the lower stream (odometry first)
         best_stamp = s;
         best = k;
       }
     }
     if (best < 0 || best_stamp > limit) return;
+    const SimTime exposure = best_stamp - clocks_[best].delay;
     ++clocks_[best].next;
-    emit(static_cast<Stream>(best), best_stamp, sink);
+    if (best == kCamera) clocks_[best].delay = drawCameraDelay(best_stamp);
+    emit(static_cast<Stream>(best), best_stamp, exposure, sink);
   }
 }
 
-void Simulator::emit(Stream stream, SimTime stamp, SimulatorSink* sink) {
+void Simulator::emit(Stream stream, SimTime stamp, SimTime exposure, SimulatorSink* sink) {
   const double t = timeOf(stamp);
   switch (stream) {
     case kOdometry: {
@@ -151,22 +167,34 @@ void Simulator::emit(Stream stream, SimTime stamp, SimulatorSink* sink) {
       return;
     }
     case kCamera: {
-      if (droppedOut("camera", t)) return;
+      // The scene as it was at the exposure (the centre row), stamped on arrival.
+      const double te = timeOf(exposure);
+      if (droppedOut("camera", te)) return;
       const CameraRenderParams& r = scenario_.camera.render;
+      const double rolling = scenario_.camera.rolling_shutter;
       std::vector<Pose2> poses;
-      if (r.motion_blur_exposure > 0.0 && r.motion_blur_samples > 1) {
+      if (rolling > 0.0) {
+        // Row bands of kRollingShutterRows rows, each at its own time.
+        const int rows = camera_->model().height();
+        const int bands = std::max(1, (rows + kRollingShutterRows - 1) / kRollingShutterRows);
+        for (int b = 0; b < bands; ++b) {
+          poses.push_back(motion_.truthAt(te + rolling * ((b + 0.5) / bands - 0.5)));
+        }
+      } else if (r.motion_blur_exposure > 0.0 && r.motion_blur_samples > 1) {
         for (int k = 0; k < r.motion_blur_samples; ++k) {
-          poses.push_back(motion_.truthAt(t - r.motion_blur_exposure +
+          poses.push_back(motion_.truthAt(te - r.motion_blur_exposure +
                                           r.motion_blur_exposure * (k + 0.5) / r.motion_blur_samples));
         }
       } else {
-        poses.push_back(motion_.truthAt(t));
+        poses.push_back(motion_.truthAt(te));
       }
       // Per frame seed: the noise of frame k depends only on (seed, stamp).
       camera_rng_.reseed(StreamSeed(scenario_.seed ^ static_cast<uint64_t>(stamp), kCamera));
-      if (sink->wantsCameraPixels()) camera_->render(poses, &camera_rng_, &image_.image);
-      else image_.image.release();
+      if (!sink->wantsCameraPixels()) image_.image.release();
+      else if (rolling > 0.0) camera_->renderRollingShutter(poses, &camera_rng_, &image_.image);
+      else camera_->render(poses, &camera_rng_, &image_.image);
       image_.stamp = stamp;
+      image_.exposure_stamp = exposure;
       image_.frame_id = scenario_.camera.optical_frame_id;
       image_.encoding = r.encoding;
       sink->onCameraImage(image_);
@@ -178,6 +206,7 @@ void Simulator::emit(Stream stream, SimTime stamp, SimulatorSink* sink) {
       if (sink->wantsOmniPixels()) omnicam_->render(motion_.truthAt(t), &omnicam_rng_, &image_.image);
       else image_.image.release();
       image_.stamp = stamp;
+      image_.exposure_stamp = stamp;
       image_.frame_id = scenario_.omnicam.frame_id;
       image_.encoding = scenario_.omnicam.render.encoding;
       sink->onOmniImage(image_);

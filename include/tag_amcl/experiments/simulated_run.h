@@ -75,10 +75,19 @@ struct RunRow {
   bool landmark_reweighted = false;
   bool heading_hint = false;      // the particles' yaw was drawn around the main-direction heading
   double heading_offset = 0.0;    // rad, measured heading - the estimate's (when valid)
+  // Camera timing (issue 12, item 4).
+  double seed_mahalanobis2 = 0.0;  // of the seed applied on this scan (0 when seeded or none)
+  double camera_time_offset = 0.0; // s, what the next seed's odometry is looked up with
+  bool offset_estimated = false;   // the estimator reports
+  double offset_estimate = 0.0;    // s (0 until it reports)
+  double offset_sigma = -1.0;      // s (-1 until it reports)
+  int offset_samples = 0;
 };
 
 struct RunCounts {
   int scans = 0, camera_frames = 0, frames_with_tags = 0, seeds = 0;
+  // Sum over the seeds of (exposure - stamp) of their frames: the true camera time offset.
+  double seed_exposure_offset_sum = 0.0;
   double tag_processing_seconds = 0.0;  // wall time in the tag localizer
   double filter_seconds = 0.0;          // wall time in Localizer::processScan
   int filter_updates = 0;

@@ -17,6 +17,7 @@
 
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/common/random.h"
+#include "tag_amcl/filter/camera_time_offset_estimator.h"
 #include "tag_amcl/filter/kidnap_monitor.h"
 #include "tag_amcl/filter/kidnap_recovery.h"
 #include "tag_amcl/filter/localization_state.h"
@@ -43,6 +44,7 @@ struct LocalizerParams {
   double converged_sigma_xy = 0.25;   // m
   double converged_sigma_yaw = 0.15;  // rad
   TagSeedParams seeding;
+  CameraTimeOffsetEstimatorParams camera_time_offset_estimator;
   KidnapMonitorParams kidnap;
   KidnapRecoveryParams recovery;
 };
@@ -105,6 +107,13 @@ class Localizer {
   // Seeds in a row that disagreed with the estimate (0 after a consistent one
   // or a re-seed): the kidnap monitor's evidence.
   int inconsistentSeedsInRow() const { return inconsistent_seeds_in_row_; }
+  // The offset to add to an image stamp before looking its odometry up:
+  // the estimate once it reports (estimate_camera_time_offset), else
+  // seeding.camera_time_offset.
+  double cameraTimeOffset() const;
+  // The estimator fed by the seeds while TRACKING (reporting() once it has
+  // enough turning seen).
+  const CameraTimeOffsetEstimator& cameraTimeOffsetEstimator() const { return offset_estimator_; }
   // Why the state last changed, in words ("" before the first change).
   const std::string& transitionReason() const { return transition_reason_; }
 
@@ -172,6 +181,7 @@ class Localizer {
   TagSeed pending_seed_;
   bool reseed_requested_ = false;
   int inconsistent_seeds_in_row_ = 0;
+  CameraTimeOffsetEstimator offset_estimator_;
 
   std::vector<std::shared_ptr<ParticleReweighter>> reweighters_;
   KidnapMonitor kidnap_monitor_;

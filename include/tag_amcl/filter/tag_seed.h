@@ -17,7 +17,18 @@ struct TagSeed {
   Pose2 base_in_map;                                     // at the image stamp
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // (x, y, yaw)
   Pose2 odom_at_stamp;                                   // base_link in odom at the image stamp
+  // The robot's motion from odometry at the time odom_at_stamp was taken
+  // (base_link frame), and the offset added to the image stamp for that
+  // lookup (camera_time_offset or its estimate, Localizer::cameraTimeOffset).
+  bool has_motion = false;
+  double vx = 0.0, vy = 0.0;  // m/s
+  double yaw_rate = 0.0;      // rad/s
+  double applied_time_offset = 0.0;  // s
 };
+
+// Sets the seed's motion (has_motion, vx, vy, yaw_rate in base_link) from
+// two odometry poses dt > 0 apart around its stamp.
+void SetSeedMotion(const Pose2& before, const Pose2& after, double dt, TagSeed* seed);
 
 enum class SeedFusion {
   kNone,      // while tracking, a consistent seed only confirms the estimate
@@ -41,6 +52,18 @@ struct TagSeedParams {
   // (chi-square, 3 dof, 99 %: 11.34).
   double seed_consistency_chi2 = 11.34;
   SeedFusion seed_fusion = SeedFusion::kNone;
+  // Camera timing (issue 12, item 4). The shells look odometry up at image
+  // stamp + camera_time_offset (or its estimate); while TRACKING the
+  // localizer estimates the offset from the seeds' yaw residuals against
+  // the yaw rate and, with estimate_camera_time_offset, uses the estimate
+  // once it reports. The consistency gate adds the motion over the stamp's
+  // uncertainty to the seed's covariance: sigma_t^2 = seed_stamp_sigma^2 +
+  // (the estimate's variance once it reports, camera_time_offset_sigma^2
+  // before), times (velocity in the map, yaw rate).
+  double camera_time_offset = 0.0;        // s, added to an image stamp (a camera stamped late: < 0)
+  bool estimate_camera_time_offset = true;
+  double seed_stamp_sigma = 0.03;         // s: jitter, rolling shutter, what the offset leaves
+  double camera_time_offset_sigma = 0.1;  // s: how wrong camera_time_offset may be until estimated
 };
 
 std::vector<std::string> ValidateTagSeedParams(const TagSeedParams& params);

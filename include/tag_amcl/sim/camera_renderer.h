@@ -64,6 +64,12 @@ class CameraRenderer {
     render(std::vector<Pose2>{base_in_map}, rng, image);
   }
 
+  // Rolling shutter: row band b of `band_poses.size()` equal bands (top to
+  // bottom) sees the tags from band_poses[b]; walls and floor are rendered
+  // once from the middle band's pose (what the tag detector sees is the
+  // tags; their white border is part of the pattern).
+  void renderRollingShutter(const std::vector<Pose2>& band_poses, Rng* rng, cv::Mat* image);
+
   const PinholeCameraModel& model() const { return model_; }
   const CameraCalibration& calibration() const { return calibration_; }
   const CameraRenderParams& params() const { return params_; }
@@ -74,7 +80,10 @@ class CameraRenderer {
   int lastTagEdgePixels() const { return last_tag_edges_; }
 
  private:
-  void renderTags(const Pose2& base_in_map, float* color, const float* depth);
+  // Tags into the rows [row_begin, row_end) (default: all).
+  void renderTags(const Pose2& base_in_map, float* color, const float* depth, int row_begin = 0,
+                  int row_end = -1);
+  void finish(const float* frame, Rng* rng, cv::Mat* image) const;
 
   const CameraRenderParams params_;
   const CameraCalibration calibration_;

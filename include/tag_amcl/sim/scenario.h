@@ -31,6 +31,13 @@ struct CameraSimParams {
   // camera_link in base_link: on a mast at the Robotino's front, level.
   Pose3 camera_in_base{0.10, 0.0, 0.45, 0.0, 0.0, 0.0};
   CameraRenderParams render;
+  // Timing of a USB camera (issue 12, item 4): a frame is exposed at its
+  // tick (the centre row; rolling shutter spreads the rows around it) and
+  // stamped and published when it arrives, latency + jitter later (a
+  // driver such as usb_cam stamps on arrival). All 0: an ideal camera.
+  double latency = 0.0;          // s, mean of exposure -> stamp
+  double latency_jitter = 0.0;   // s, standard deviation (Gaussian, truncated at latency 0)
+  double rolling_shutter = 0.0;  // s, readout of the first to the last row (C920: ~0.03)
 };
 
 struct OmniCameraSimParams {

@@ -45,6 +45,9 @@ struct SimGroundTruth {
 // sensor_msgs/Image (CV_8UC1 for mono8, CV_8UC3 for bgr8).
 struct SimImage {
   SimTime stamp = 0;
+  // When the centre row was exposed (the truth of a camera with latency;
+  // equal to stamp for an ideal camera). Not published.
+  SimTime exposure_stamp = 0;
   std::string frame_id;
   std::string encoding;
   cv::Mat image;

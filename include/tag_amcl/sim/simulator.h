@@ -67,15 +67,22 @@ class Simulator {
 
  private:
   enum Stream { kOdometry = 0, kGroundTruth, kLaser, kCamera, kOmnicam, kStreamCount };
+  static constexpr uint64_t kCameraTimingStream = 16;  // the camera latency's own noise stream
   struct Clock {
     bool enabled = false;
     double rate = 1.0;
     SimTime offset = 0;
     int64_t next = 0;  // index of the next tick
+    SimTime delay = 0;  // the next sample's stamp is its tick + delay (camera latency)
     SimTime stampOf(int64_t k) const;
+    SimTime nextSampleStamp() const { return stampOf(next) + delay; }
   };
+  // The camera's latency for the frame after the one stamped `previous`
+  // (in order: a USB driver delivers frames in sequence).
+  SimTime drawCameraDelay(SimTime previous);
   bool droppedOut(const std::string& sensor, double t) const;
-  void emit(Stream stream, SimTime stamp, SimulatorSink* sink);
+  void emit(Stream stream, SimTime stamp, SimTime exposure, SimulatorSink* sink);
+  static constexpr int kRollingShutterRows = 4;  // rows read out at one time
 
   const Scenario scenario_;
   std::unique_ptr<World> world_;
@@ -86,7 +93,7 @@ class Simulator {
   std::unique_ptr<OdometrySimulator> odometry_;
   std::unique_ptr<CameraRenderer> camera_;
   std::unique_ptr<OmniCameraRenderer> omnicam_;
-  Rng laser_rng_, odometry_rng_, camera_rng_, omnicam_rng_;
+  Rng laser_rng_, odometry_rng_, camera_rng_, omnicam_rng_, camera_timing_rng_;
   double last_odometry_t_ = 0.0;
   SimScan scan_;
   SimImage image_;

@@ -670,6 +670,87 @@ TEST_F(LocalizerSeedTest, SeedWhileGlobalLocalizationIsStillNarrowingReseeds) {
   EXPECT_TRUE(PoseNear(ComputeSampleStats(localizer.particles()).mean, truth_, 0.015, 0.01));
 }
 
+// --- Camera timing (issue 12, item 4) ---------------------------------------------
+
+TEST(TagSeedParams, CameraTimingMessagesNameTheField) {
+  TagSeedParams p;
+  p.camera_time_offset = 2.0;
+  p.seed_stamp_sigma = -0.1;
+  p.camera_time_offset_sigma = 3.0;
+  const std::vector<std::string> errors = ValidateTagSeedParams(p);
+  EXPECT_TRUE(HasErrorNaming(errors, "camera_time_offset (2)"));
+  EXPECT_TRUE(HasErrorNaming(errors, "seed_stamp_sigma (-0.1)"));
+  EXPECT_TRUE(HasErrorNaming(errors, "camera_time_offset_sigma (3)"));
+}
+
+TEST_F(LocalizerSeedTest, TheMotionOverTheStampUncertaintyWidensTheGate) {
+  // A seed turned by 1.5 rad/s x 0.1 s of latency: inconsistent as an ideal
+  // seed, consistent once its yaw rate and the stamp's uncertainty count.
+  Localizer localizer(params_, map_);
+  startTracking(&localizer);
+  const Pose2 estimate = localizer.poseAt(truth_);
+  TagSeed seed = MakeSeed(Pose2(estimate.x, estimate.y, estimate.yaw - 0.15), Sigmas(0.02, 0.0175), truth_);
+  localizer.submitTagSeed(seed);
+  const ScanUpdate ideal = localizer.processScan(truth_, scanAt(truth_));
+  EXPECT_EQ(ideal.seed_outcome, SeedOutcome::kInconsistent);
+  SetSeedMotion(Pose2(0, 0, 0), Pose2(0, 0, 0.06), 0.04, &seed);
+  EXPECT_NEAR(seed.yaw_rate, 1.5, 1e-12);
+  localizer.submitTagSeed(seed);
+  const ScanUpdate timed = localizer.processScan(truth_, scanAt(truth_));
+  EXPECT_EQ(timed.seed_outcome, SeedOutcome::kConsistent);
+  EXPECT_LT(timed.seed_mahalanobis2, ideal.seed_mahalanobis2 / 5.0);
+  EXPECT_EQ(localizer.inconsistentSeedsInRow(), 0);
+  // Without the inflation (both sigmas 0) the same seed is inconsistent again.
+  params_.seeding.seed_stamp_sigma = 0.0;
+  params_.seeding.camera_time_offset_sigma = 0.0;
+  Localizer strict(params_, map_);
+  startTracking(&strict);
+  strict.submitTagSeed(seed);
+  EXPECT_EQ(strict.processScan(truth_, scanAt(truth_)).seed_outcome, SeedOutcome::kInconsistent);
+}
+
+TEST_F(LocalizerSeedTest, TheOffsetIsEstimatedFromTurningSeedsAndThenUsed) {
+  params_.seeding.camera_time_offset = -0.02;  // the user's guess
+  Localizer localizer(params_, map_);
+  startTracking(&localizer);
+  EXPECT_DOUBLE_EQ(localizer.cameraTimeOffset(), -0.02);
+  // Seeds whose yaw is off by yaw_rate x (true - applied offset), as a camera
+  // stamped 0.1 s late gives them; the shell applies cameraTimeOffset().
+  const double truth_offset = -0.1;
+  for (int k = 0; k < 80; ++k) {
+    const double rate = (k % 4 == 0) ? 0.0 : (k % 4 == 1 ? 1.2 : (k % 4 == 2 ? -1.5 : 0.6));
+    const Pose2 estimate = localizer.poseAt(truth_);
+    TagSeed seed;
+    seed.applied_time_offset = localizer.cameraTimeOffset();
+    seed = MakeSeed(Pose2(estimate.x, estimate.y, estimate.yaw + rate * (truth_offset - seed.applied_time_offset)),
+                    Sigmas(0.02, 0.0175), truth_);
+    seed.applied_time_offset = localizer.cameraTimeOffset();
+    SetSeedMotion(Pose2(), Pose2(0, 0, rate * 0.04), 0.04, &seed);
+    localizer.submitTagSeed(seed);
+    EXPECT_NE(localizer.processScan(truth_, scanAt(truth_)).seed_outcome, SeedOutcome::kInconsistent) << k;
+  }
+  ASSERT_TRUE(localizer.cameraTimeOffsetEstimator().reporting());
+  EXPECT_NEAR(localizer.cameraTimeOffsetEstimator().offset(), truth_offset, 0.002);
+  EXPECT_NEAR(localizer.cameraTimeOffset(), truth_offset, 0.002);
+  // estimate_camera_time_offset false: estimated, reported, not used.
+  params_.seeding.estimate_camera_time_offset = false;
+  Localizer fixed(params_, map_);
+  startTracking(&fixed);
+  for (int k = 0; k < 80; ++k) {
+    const double rate = (k % 2 == 0) ? 1.2 : -1.2;
+    const Pose2 estimate = fixed.poseAt(truth_);
+    TagSeed seed = MakeSeed(Pose2(estimate.x, estimate.y, estimate.yaw + rate * (truth_offset + 0.02)),
+                            Sigmas(0.02, 0.0175), truth_);
+    seed.applied_time_offset = -0.02;
+    SetSeedMotion(Pose2(), Pose2(0, 0, rate * 0.04), 0.04, &seed);
+    fixed.submitTagSeed(seed);
+    fixed.processScan(truth_, scanAt(truth_));
+  }
+  ASSERT_TRUE(fixed.cameraTimeOffsetEstimator().reporting());
+  EXPECT_NEAR(fixed.cameraTimeOffsetEstimator().offset(), truth_offset, 0.002);
+  EXPECT_DOUBLE_EQ(fixed.cameraTimeOffset(), -0.02);
+}
+
 }  // namespace
 }  // namespace tag_amcl
 
