@@ -18,8 +18,9 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// s: a seed's speed and yaw rate come from odometry this far either side of its exposure (as the node).
-constexpr double kSeedMotionHalfWindow = 0.02;
+// s: a seed's speed and yaw rate come from the odometry over this window up
+// to its exposure (as the node; nothing waits for later odometry).
+constexpr double kSeedMotionWindow = 0.04;
 
 // Odometry between two 50 Hz samples, as tf interpolates it.
 Pose2 Interpolate(const Pose2& a, const Pose2& b, double f) {
@@ -179,11 +180,10 @@ struct SimulatedRun::Impl : public SimulatorSink {
     seed.applied_time_offset = localizer.cameraTimeOffset();
     const double exposure = pending_frame_t + seed.applied_time_offset;
     if (!odometryAt(exposure, &seed.odom_at_stamp)) return;
-    // The odometry after the exposure: wait for it (tf would too).
-    Pose2 before, after;
-    if (!odometryAt(exposure + kSeedMotionHalfWindow, &after)) return;
-    if (odometryAt(exposure - kSeedMotionHalfWindow, &before)) {
-      SetSeedMotion(before, after, 2.0 * kSeedMotionHalfWindow, &seed);
+    // The motion over the window before the exposure (as the node).
+    Pose2 before;
+    if (odometryAt(exposure - kSeedMotionWindow, &before)) {
+      SetSeedMotion(before, seed.odom_at_stamp, kSeedMotionWindow, &seed);
     }
     const Clock::time_point start = Clock::now();
     const TagFrameResult result = tags->process(pending_frame, camera_optical_in_base);

@@ -165,6 +165,11 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
     const double c = std::cos(seed.base_in_map.yaw), s = std::sin(seed.base_in_map.yaw);
     const Eigen::Vector3d j(c * seed.vx - s * seed.vy, s * seed.vx + c * seed.vy, seed.yaw_rate);
     timing = sigma_t2 * j * j.transpose();
+    // Turning, a rolling shutter shears the tags in the image: the seed's
+    // position is worse in proportion to the yaw rate.
+    const double turning_xy = p.seed_yaw_rate_sigma_xy * seed.yaw_rate;
+    timing(0, 0) += turning_xy * turning_xy;
+    timing(1, 1) += turning_xy * turning_xy;
     // Near-certain position residuals only: a wrong tag solution or a real
     // kidnap must not teach the estimator.
     if (std::hypot(d.x(), d.y()) <= kMaxOffsetSeedDistance) {

@@ -56,6 +56,10 @@ std::vector<std::string> ValidateTagSeedParams(const TagSeedParams& p) {
     errors.push_back("camera_time_offset_sigma (" + FormatNumber(p.camera_time_offset_sigma) +
                      ") must be in [0, 1] s");
   }
+  if (!(p.seed_yaw_rate_sigma_xy >= 0.0 && p.seed_yaw_rate_sigma_xy <= 1.0)) {
+    errors.push_back("seed_yaw_rate_sigma_xy (" + FormatNumber(p.seed_yaw_rate_sigma_xy) +
+                     ") must be in [0, 1] m per rad/s");
+  }
   return errors;
 }
 

@@ -15,8 +15,8 @@
 namespace tag_amcl {
 namespace {
 
-// s: a seed's speed and yaw rate come from odometry this far either side of its exposure.
-constexpr double kSeedMotionHalfWindow = 0.02;
+// s: a seed's speed and yaw rate come from the odometry over this window up to its exposure.
+constexpr double kSeedMotionWindow = 0.04;
 
 // amcl parameters that are accepted for drop-in compatibility but have no
 // effect here (no need to warn about them).
@@ -494,15 +494,12 @@ bool LocalizerNode::submitPendingSeed() {
     }
     return false;
   }
-  // The motion at the exposure, from odometry around it (its speed and yaw
-  // rate turn the stamp's uncertainty into pose uncertainty).
-  Pose2 before, after;
+  // The motion over the window up to the exposure, from odometry (its speed
+  // and yaw rate turn the stamp's uncertainty into pose uncertainty).
+  Pose2 before;
   std::string unused;
-  const ros::Duration half(kSeedMotionHalfWindow);
-  if (lookupOdomPose(exposure - half, &before, &unused) && lookupOdomPose(exposure + half, &after, &unused)) {
-    SetSeedMotion(before, after, 2.0 * kSeedMotionHalfWindow, &seed);
-  } else if (lookupOdomPose(exposure - half - half, &before, &unused)) {
-    SetSeedMotion(before, seed.odom_at_stamp, 2.0 * kSeedMotionHalfWindow, &seed);
+  if (lookupOdomPose(exposure - ros::Duration(kSeedMotionWindow), &before, &unused)) {
+    SetSeedMotion(before, seed.odom_at_stamp, kSeedMotionWindow, &seed);
   }
   seed.base_in_map = ToPose2(pending_seed_->pose.pose);
   seed.covariance = ToCovariance3(pending_seed_->pose.covariance);

@@ -102,6 +102,7 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   r->get("estimate_camera_time_offset", &l.seeding.estimate_camera_time_offset);
   r->get("seed_stamp_sigma", &l.seeding.seed_stamp_sigma);
   r->get("camera_time_offset_sigma", &l.seeding.camera_time_offset_sigma);
+  r->get("seed_yaw_rate_sigma_xy", &l.seeding.seed_yaw_rate_sigma_xy);
   std::string fusion = ToString(l.seeding.seed_fusion);
   if (r->get("seed_fusion", &fusion) && !ParseSeedFusion(fusion, &l.seeding.seed_fusion)) {
     errors->push_back("seed_fusion '" + fusion + "' is not one of none, reweight");

@@ -64,6 +64,11 @@ struct TagSeedParams {
   bool estimate_camera_time_offset = true;
   double seed_stamp_sigma = 0.03;         // s: jitter, rolling shutter, what the offset leaves
   double camera_time_offset_sigma = 0.1;  // s: how wrong camera_time_offset may be until estimated
+  // m per rad/s: a seed's position standard deviation grows by this times the
+  // yaw rate (a rolling shutter shears the tags while turning; in the
+  // simulator's C920 with a 30 ms readout the dual-tag position was off by
+  // up to ~5 cm at 1.5 rad/s).
+  double seed_yaw_rate_sigma_xy = 0.04;
 };
 
 std::vector<std::string> ValidateTagSeedParams(const TagSeedParams& params);

@@ -677,7 +677,9 @@ TEST(TagSeedParams, CameraTimingMessagesNameTheField) {
   p.camera_time_offset = 2.0;
   p.seed_stamp_sigma = -0.1;
   p.camera_time_offset_sigma = 3.0;
+  p.seed_yaw_rate_sigma_xy = -1.0;
   const std::vector<std::string> errors = ValidateTagSeedParams(p);
+  EXPECT_TRUE(HasErrorNaming(errors, "seed_yaw_rate_sigma_xy (-1)"));
   EXPECT_TRUE(HasErrorNaming(errors, "camera_time_offset (2)"));
   EXPECT_TRUE(HasErrorNaming(errors, "seed_stamp_sigma (-0.1)"));
   EXPECT_TRUE(HasErrorNaming(errors, "camera_time_offset_sigma (3)"));
