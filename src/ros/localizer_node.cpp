@@ -15,6 +15,9 @@
 namespace tag_amcl {
 namespace {
 
+// s: a seed's speed and yaw rate come from the odometry over this window up to its exposure.
+constexpr double kSeedMotionWindow = 0.04;
+
 // amcl parameters that are accepted for drop-in compatibility but have no
 // effect here (no need to warn about them).
 const char* const kAcceptedAmclKeys[] = {"save_pose_rate", "restore_defaults", "bag_scan_period",
@@ -385,6 +388,12 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   status.scan_support = last_consistency_.support();
   status.recovery_active = localizer_->recovery().active();
   status.inconsistent_seeds = static_cast<uint32_t>(localizer_->inconsistentSeedsInRow());
+  const CameraTimeOffsetEstimator& offset = localizer_->cameraTimeOffsetEstimator();
+  status.camera_time_offset = localizer_->cameraTimeOffset();
+  status.camera_time_offset_estimated = offset.reporting();
+  status.camera_time_offset_estimate = offset.reporting() ? offset.offset() : 0.0;
+  status.camera_time_offset_sigma = offset.reporting() ? offset.offsetSigma() : -1.0;
+  status.camera_time_offset_samples = static_cast<uint32_t>(offset.samples());
   status_publisher_.publish(status);
 }
 
@@ -474,7 +483,10 @@ bool LocalizerNode::submitPendingSeed() {
   const ros::Time stamp = pending_seed_->header.stamp;
   TagSeed seed;
   std::string error;
-  if (!lookupOdomPose(stamp, &seed.odom_at_stamp, &error)) {
+  // The exposure time: image stamp + camera_time_offset (or its estimate).
+  seed.applied_time_offset = localizer_->cameraTimeOffset();
+  const ros::Time exposure = stamp + ros::Duration(seed.applied_time_offset);
+  if (!lookupOdomPose(exposure, &seed.odom_at_stamp, &error)) {
     // Odometry at the image stamp may not have arrived yet: retry with the
     // next scan, unless the seed is older than anything tf still holds.
     if ((ros::Time::now() - stamp).toSec() > params_.scan_tf_timeout) {
@@ -484,6 +496,13 @@ bool LocalizerNode::submitPendingSeed() {
       pending_seed_.reset();
     }
     return false;
+  }
+  // The motion over the window up to the exposure, from odometry (its speed
+  // and yaw rate turn the stamp's uncertainty into pose uncertainty).
+  Pose2 before;
+  std::string unused;
+  if (lookupOdomPose(exposure - ros::Duration(kSeedMotionWindow), &before, &unused)) {
+    SetSeedMotion(before, seed.odom_at_stamp, kSeedMotionWindow, &seed);
   }
   seed.base_in_map = ToPose2(pending_seed_->pose.pose);
   seed.covariance = ToCovariance3(pending_seed_->pose.covariance);
