@@ -21,7 +21,7 @@ landmarks:
   line_weight: 0.1           # walls the likelihood field already holds (1 counts the beams twice)
   degenerate_ratio: 0.1      # lines' smaller/larger eigenvalue below this: a corridor
   degenerate_line_weight: 1.0
-  # Heading correction: gated, a nudge of a quarter of the particles.
+  # Heading correction: gated, a nudge of half the particles.
   heading_correction: true
   heading_sigma: 0.01745     # rad (1 deg)
   heading_gate: 0.0873       # rad (5 deg)

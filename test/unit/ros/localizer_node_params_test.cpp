@@ -162,6 +162,7 @@ std::vector<std::pair<std::string, ConfigKind>> ShippedConfigs(std::vector<std::
   static const std::vector<std::pair<std::string, ConfigKind>> kKinds = {
       {"robotino.yaml", ConfigKind::kLocalizer},
       {"landmarks.yaml", ConfigKind::kLocalizer},  // loaded after robotino.yaml: plugins only
+      {"landmarks_slam.yaml", ConfigKind::kLocalizer},  // the same for SLAM maps
       {"tag_localizer.yaml", ConfigKind::kTagLocalizer},
       {"robotino_mounts.yaml", ConfigKind::kSensorMounts},  // tag_amcl_sensor_mounts checks it
   };
