@@ -14,6 +14,8 @@ Runs tag_amcl_sim_run (config/robotino.yaml, defaults for everything else):
             the hypotheses, error at the end
   tags      factory_kidnap with the dual-tag seeding (camera 5 Hz): KIDNAPPED
             within 2 s, TRACKING again from the next seed
+  clutter_tags  factory_clutter with the dual-tag seeding (people hide tags
+            too): false KIDNAPPED with the tag seeds running
 
 Writes OUT/kidnap_sim.csv, OUT/kidnap_sim.png and prints markdown tables.
 
@@ -80,6 +82,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seeds", type=int, default=20, help="seeds of the kidnap cases")
     ap.add_argument("--clutter-seeds", type=int, default=60, help="60 s cluttered runs (one per seed)")
+    ap.add_argument("--tag-clutter-seeds", type=int, default=30, help="60 s cluttered runs with tag seeding")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "kidnap_sim"))
     args = ap.parse_args(argv)
@@ -100,6 +103,18 @@ def main(argv=None):
                 "final_err": rows[-1]["pos_err"], "max_err": max(r["pos_err"] for r in rows)}
     jobs = [pool.submit(clutter, s, c) for c in ("default", "legacy", "off")
             for s in range(1, args.clutter_seeds + 1)]
+    results += [j.result() for j in jobs]
+
+    def clutter_tags(seed):
+        rows = run("factory_clutter", "proposed", seed, os.path.join(args.out, f"clutter_tags_{seed}.csv"),
+                   camera_rate=5.0)
+        tracking = [r for r in rows if r["has_estimate"]]
+        return {"case": "clutter_tags", "config": "default", "seed": seed,
+                "kidnaps": sum(r["kidnap_declared"] for r in rows),
+                "minutes": (rows[-1]["t"] - rows[0]["t"]) / 60.0,
+                "corrections": sum(1 for r in rows if "a correction, not a kidnap" in r["reason"] and r["seed"] == "seeded"),
+                "final_err": rows[-1]["pos_err"], "max_err": max(r["pos_err"] for r in tracking[5:])}
+    jobs = [pool.submit(clutter_tags, s) for s in range(1, args.tag_clutter_seeds + 1)]
     results += [j.result() for j in jobs]
 
     # 2. Kidnaps without tags (with and without clutter), 3. with tags.
@@ -127,6 +142,11 @@ def main(argv=None):
         print(f"| {config} | {sum(r['minutes'] for r in sel):.0f} | {sum(r['kidnaps'] for r in sel)} | "
               f"{sum(1 for r in sel if r['kidnaps'])}/{len(sel)} | {min(r['min_fit'] for r in sel):.2f} | "
               f"{max(r['max_conflict'] for r in sel):.3f} | {max(r['max_err'] for r in sel):.3f} m |")
+    sel = [r for r in results if r["case"] == "clutter_tags"]
+    if sel:
+        print(f"| default, with the dual-tag seeding | {sum(r['minutes'] for r in sel):.0f} | "
+              f"{sum(r['kidnaps'] for r in sel)} | {sum(1 for r in sel if r['kidnaps'])}/{len(sel)} | | | "
+              f"{max(r['max_err'] for r in sel):.3f} m ({sum(r['corrections'] for r in sel)} seed corrections) |")
     print()
     print("| kidnap case | seeds | detected (after the kidnap) median / max | within bound | TRACKING again median / max | ends within 0.1 m / 2° | GLOBAL | false before |")
     print("|---|---:|---|---:|---|---:|---:|---:|")

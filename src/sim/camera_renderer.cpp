@@ -91,6 +91,7 @@ void CameraRenderer::renderTags(const Pose2& base_in_map, float* color, const fl
   const float tol = static_cast<float>(params_.occlusion_tolerance);
   int edges = 0;
   for (const WorldTag& tag : world_.tags()) {
+    if (std::find(hidden_tags_.begin(), hidden_tags_.end(), tag.id) != hidden_tags_.end()) continue;
     const Eigen::Isometry3d tag_in_camera = map_in_camera * tag.tag_in_map;
     const Eigen::Vector3d c = tag_in_camera.translation();
     const Eigen::Matrix3d r = tag_in_camera.linear();

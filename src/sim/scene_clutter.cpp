@@ -147,6 +147,18 @@ double SceneClutter::RangeToDiscs(const std::vector<ClutterDisc>& discs, double 
   return best;
 }
 
+bool SceneClutter::blocks(double t, double x0, double y0, double x1, double y1) const {
+  if (walkers_.empty()) return false;
+  std::vector<ClutterDisc> discs;
+  discsAt(t, &discs);
+  const double dx = x1 - x0, dy = y1 - y0, len2 = dx * dx + dy * dy;
+  for (const ClutterDisc& d : discs) {
+    const double f = len2 > 0.0 ? std::clamp(((d.x - x0) * dx + (d.y - y0) * dy) / len2, 0.0, 1.0) : 0.0;
+    if (std::hypot(x0 + f * dx - d.x, y0 + f * dy - d.y) < d.radius) return true;
+  }
+  return false;
+}
+
 void SceneClutter::applyStatic(const OccupancyMap& map, std::vector<uint8_t>* solid) const {
   auto paint = [&](const ClutterRect& r, uint8_t value) {
     for (int j = 0; j < map.height(); ++j) {

@@ -9,6 +9,10 @@
 
 namespace tag_amcl {
 
+namespace {
+constexpr double kPersonHeight = 1.8;  // m: a person hides the tags below
+}  // namespace
+
 uint64_t Simulator::StreamSeed(uint64_t seed, uint64_t stream) {
   // splitmix64 of (seed, stream): neighbouring seeds and streams decorrelate.
   uint64_t z = seed * 0x9e3779b97f4a7c15ULL + (stream + 1) * 0xd1b54a32d192ed03ULL;
@@ -39,9 +43,9 @@ Simulator::Simulator(const Scenario& scenario) : scenario_(scenario) {
   odometry_ = std::make_unique<OdometrySimulator>(scenario_.odometry);
   clocks_[kOdometry] = {true, scenario_.odometry.rate,
                         start_ + SecondsToSimTime(scenario_.odometry.time_offset), 0};
+  clutter_ = std::make_unique<SceneClutter>(scenario_.clutter, world_->map(), scenario_.makePath(),
+                                            scenario_.duration, seed);
   if (scenario_.laser_enabled) {
-    clutter_ = std::make_unique<SceneClutter>(scenario_.clutter, world_->map(), scenario_.makePath(),
-                                              scenario_.duration, seed);
     laser_ = std::make_unique<LaserSimulator>(scenario_.laser, *world_, clutter_.get());
     clocks_[kLaser] = {true, scenario_.laser.rate, start_ + SecondsToSimTime(scenario_.laser.time_offset), 0};
   }
@@ -190,6 +194,17 @@ void Simulator::emit(Stream stream, SimTime stamp, SimTime exposure, SimulatorSi
       } else {
         poses.push_back(motion_.truthAt(te));
       }
+      // People between the camera and a tag hide it (below their height).
+      std::vector<int> hidden;
+      const Eigen::Vector3d camera = (ToIsometry3(poses[poses.size() / 2]) *
+                                      scenario_.camera.camera_in_base.toIsometry()).translation();
+      for (const WorldTag& tag : world_->tags()) {
+        const Eigen::Vector3d p = tag.tag_in_map.translation();
+        if (p.z() < kPersonHeight && clutter_->blocks(te, camera.x(), camera.y(), p.x(), p.y())) {
+          hidden.push_back(tag.id);
+        }
+      }
+      camera_->setHiddenTags(std::move(hidden));
       // Per frame seed: the noise of frame k depends only on (seed, stamp).
       camera_rng_.reseed(StreamSeed(scenario_.seed ^ static_cast<uint64_t>(stamp), kCamera));
       if (!sink->wantsCameraPixels()) image_.image.release();

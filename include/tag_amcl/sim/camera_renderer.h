@@ -69,6 +69,9 @@ class CameraRenderer {
   // once from the middle band's pose (what the tag detector sees is the
   // tags; their white border is part of the pattern).
   void renderRollingShutter(const std::vector<Pose2>& band_poses, Rng* rng, cv::Mat* image);
+  // Tags not drawn in the next renders (a person stands between the camera
+  // and them; the scene's clutter).
+  void setHiddenTags(std::vector<int> ids) { hidden_tags_ = std::move(ids); }
 
   const PinholeCameraModel& model() const { return model_; }
   const CameraCalibration& calibration() const { return calibration_; }
@@ -80,6 +83,7 @@ class CameraRenderer {
   int lastTagEdgePixels() const { return last_tag_edges_; }
 
  private:
+  std::vector<int> hidden_tags_;
   // Tags into the rows [row_begin, row_end) (default: all).
   void renderTags(const Pose2& base_in_map, float* color, const float* depth, int row_begin = 0,
                   int row_end = -1);

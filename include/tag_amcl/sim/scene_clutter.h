@@ -5,7 +5,7 @@
 // open in the world but closed in the map). The laser sees all of it; the
 // localizer is still given the original map. The cameras render the map's
 // world, except that a person between the camera and a tag hides the tag
-// (Simulator asks occludes()).
+// (blocks()).
 //
 // People are discs (radius 0.15-0.25 m: a person's legs and body at the scan
 // height) that walk straight between random goals in free space at their own
@@ -61,6 +61,9 @@ class SceneClutter {
   // Range from (x, y) along the unit direction (dx, dy) to the nearest disc,
   // or +inf.
   static double RangeToDiscs(const std::vector<ClutterDisc>& discs, double x, double y, double dx, double dy);
+  // Whether a person at time t stands between (x0, y0) and (x1, y1) (the
+  // camera and a tag below a person's height): the tag is hidden.
+  bool blocks(double t, double x0, double y0, double x1, double y1) const;
   // Applies objects, cleared and filled to row-major solid labels of `map`'s grid.
   void applyStatic(const OccupancyMap& map, std::vector<uint8_t>* solid) const;
 

@@ -137,6 +137,24 @@ TEST(SceneClutter, TheLaserSeesObjectsChangesAndPeopleTheMapDoesNotHold) {
   EXPECT_GT(shorter, 10);  // a disc 0.4-0.5 m away covers tens of degrees
 }
 
+TEST(SceneClutter, APersonBetweenTheCameraAndATagBlocksIt) {
+  const OccupancyMap map = testing::BoxRoomMap(0.0, 0.0, 8.0, 5.0);
+  SceneClutterParams one;
+  one.people = 1;
+  one.near_robot = 1;
+  one.near_distance = 0.5;
+  const SceneClutter person(one, map, RobotPath::FromWaypoints({{0.0, Pose2(2.0, 2.5, 0.0)}}), 10.0, 1);
+  std::vector<ClutterDisc> discs;
+  person.discsAt(0.0, &discs);
+  ASSERT_EQ(discs.size(), 1u);
+  const ClutterDisc& d = discs[0];
+  // A line through the person's centre is blocked, one beside it is not.
+  EXPECT_TRUE(person.blocks(0.0, d.x - 2.0, d.y, d.x + 2.0, d.y));
+  EXPECT_FALSE(person.blocks(0.0, d.x - 2.0, d.y + d.radius + 0.05, d.x + 2.0, d.y + d.radius + 0.05));
+  EXPECT_FALSE(person.blocks(0.0, d.x + 0.5, d.y, d.x + 2.0, d.y));  // the person is behind the camera
+  EXPECT_FALSE(SceneClutter().blocks(0.0, 0.0, 0.0, 1.0, 0.0));       // nobody there
+}
+
 TEST(SceneClutter, ScenarioBlockIsReadAndCheckedAndTheFactoryClutterScenarioLoads) {
   const std::string root = std::string(TAG_AMCL_SOURCE_DIR) + "/scenarios";
   const Scenario s = LoadScenario(root + "/factory_clutter.yaml");
