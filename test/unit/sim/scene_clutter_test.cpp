@@ -29,6 +29,15 @@ RobotPath StraightPath() {
   return RobotPath::FromWaypoints({{0.0, Pose2(1.0, 2.5, 0.0)}, {20.0, Pose2(7.0, 2.5, 0.0)}});
 }
 
+// One walker whose goals lie 0.4-0.5 m from a robot standing at `robot`.
+SceneClutter OnePersonBeside(const OccupancyMap& map, const Pose2& robot) {
+  SceneClutterParams one;
+  one.people = 1;
+  one.near_robot = 1;
+  one.near_distance = 0.5;
+  return SceneClutter(one, map, RobotPath::FromWaypoints({{0.0, robot}}), 10.0, 1);
+}
+
 TEST(SceneClutterParams, DefaultsAreValidAndMessagesNameTheField) {
   EXPECT_TRUE(ValidateSceneClutterParams(SceneClutterParams()).empty());
   SceneClutterParams p;
@@ -114,11 +123,7 @@ TEST(SceneClutter, TheLaserSeesObjectsChangesAndPeopleTheMapDoesNotHold) {
   EXPECT_NEAR(plain[1], 2.5, 0.06);
   EXPECT_GT(cluttered[1], plain[1] + 0.4);  // through the open door
   // A person standing in front of the laser.
-  SceneClutterParams one;
-  one.people = 1;
-  one.near_robot = 1;
-  one.near_distance = 0.5;
-  const SceneClutter person(one, map, RobotPath::FromWaypoints({{0.0, Pose2(2.0, 2.5, 0.0)}}), 10.0, 1);
+  const SceneClutter person = OnePersonBeside(map, Pose2(2.0, 2.5, 0.0));
   std::vector<ClutterDisc> discs;
   person.discsAt(0.0, &discs);
   ASSERT_EQ(discs.size(), 1u);
@@ -139,11 +144,7 @@ TEST(SceneClutter, TheLaserSeesObjectsChangesAndPeopleTheMapDoesNotHold) {
 
 TEST(SceneClutter, APersonBetweenTheCameraAndATagBlocksIt) {
   const OccupancyMap map = testing::BoxRoomMap(0.0, 0.0, 8.0, 5.0);
-  SceneClutterParams one;
-  one.people = 1;
-  one.near_robot = 1;
-  one.near_distance = 0.5;
-  const SceneClutter person(one, map, RobotPath::FromWaypoints({{0.0, Pose2(2.0, 2.5, 0.0)}}), 10.0, 1);
+  const SceneClutter person = OnePersonBeside(map, Pose2(2.0, 2.5, 0.0));
   std::vector<ClutterDisc> discs;
   person.discsAt(0.0, &discs);
   ASSERT_EQ(discs.size(), 1u);
