@@ -163,7 +163,7 @@ def main(argv=None):
         print(f"| {case} | {len(sel)} | {med(det)} | {within}/{len(sel)} (≤ {bounds[case]:.0f} s) | {med(back)} | "
               f"{ok}/{len(sel)} | {sum(r['global'] for r in sel)} | {sum(r['false_before'] for r in sel)} |")
     for r in results:
-        if r["case"] != "clutter" and (math.isnan(r["detected_s"]) or r["final_err"] > 0.1):
+        if r["case"] in ("blind", "blind_clutter", "tags") and (math.isnan(r["detected_s"]) or r["final_err"] > 0.1):
             print(f"  {r['case']} seed {r['seed']}: detected {r['detected_s']:.2f} s, back {r['tracking_s']:.2f} s "
                   f"({r['how']}), final {r['final_err']:.3f} m / {r['final_yaw_deg']:.2f} deg")
     return 0
