@@ -58,9 +58,9 @@ int MaxDistortionCoefficients(const std::string& model) {
 
 std::vector<std::string> ValidateCameraCalibration(const CameraCalibration& c) {
   std::vector<std::string> errors;
-  if (c.width <= 0 || c.height <= 0) {
+  if (c.width <= 0 || c.height <= 0 || c.width > kMaxCameraSide || c.height > kMaxCameraSide) {
     errors.push_back("image_width x image_height (" + std::to_string(c.width) + "x" +
-                     std::to_string(c.height) + ") must be positive");
+                     std::to_string(c.height) + ") must be 1 to " + std::to_string(kMaxCameraSide) + " a side");
   }
   if (!(c.K(0, 0) > 0.0) || !(c.K(1, 1) > 0.0)) errors.push_back("camera_matrix fx and fy must be > 0");
   if (c.K(2, 0) != 0.0 || c.K(2, 1) != 0.0 || c.K(2, 2) != 1.0 || c.K(1, 0) != 0.0) {

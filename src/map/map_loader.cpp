@@ -2,13 +2,18 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <vector>
 
+#include "tag_amcl/common/format_number.h"
 #include "tag_amcl/common/yaml_file.h"
 
 namespace tag_amcl {
@@ -38,6 +43,57 @@ double ReadNumber(const YAML::Node& root, const std::string& key, const std::str
 
 }  // namespace
 
+namespace {
+
+// Width and height from a PNG's or PGM's header (false for other formats or a
+// header too short to tell), so that a huge map is refused before decoding.
+bool ImageSizeFromHeader(std::istream& in, int* width, int* height) {
+  in.clear();
+  in.seekg(0);
+  char magic[8] = {0};
+  in.read(magic, 8);
+  if (in.gcount() == 8 && static_cast<unsigned char>(magic[0]) == 0x89 && magic[1] == 'P' && magic[2] == 'N' &&
+      magic[3] == 'G') {
+    // PNG: the IHDR chunk follows the signature; width and height big-endian.
+    unsigned char ihdr[16];
+    in.read(reinterpret_cast<char*>(ihdr), 16);
+    if (in.gcount() != 16) return false;
+    const auto be32 = [&](int at) {
+      return (static_cast<uint32_t>(ihdr[at]) << 24) | (ihdr[at + 1] << 16) | (ihdr[at + 2] << 8) | ihdr[at + 3];
+    };
+    const uint32_t w = be32(8), h = be32(12);
+    *width = static_cast<int>(std::min<uint32_t>(w, INT32_MAX));
+    *height = static_cast<int>(std::min<uint32_t>(h, INT32_MAX));
+    return true;
+  }
+  if (magic[0] == 'P' && (magic[1] == '2' || magic[1] == '5')) {
+    // PGM: "P5", then width and height as text, with # comments allowed.
+    in.clear();
+    in.seekg(2);
+    long long values[2] = {0, 0};
+    for (long long& v : values) {
+      int c = in.get();
+      while (c != EOF && (std::isspace(c) || c == '#')) {
+        if (c == '#') {
+          while (c != EOF && c != '\n') c = in.get();
+        }
+        c = in.get();
+      }
+      if (c == EOF || !std::isdigit(c)) return false;
+      while (c != EOF && std::isdigit(c) && v < INT32_MAX) {
+        v = v * 10 + (c - '0');
+        c = in.get();
+      }
+    }
+    *width = static_cast<int>(std::min<long long>(values[0], INT32_MAX));
+    *height = static_cast<int>(std::min<long long>(values[1], INT32_MAX));
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 MapMetadata LoadMapMetadata(const std::string& yaml_path) {
   YAML::Node root;
   std::string why;
@@ -54,6 +110,10 @@ MapMetadata LoadMapMetadata(const std::string& yaml_path) {
 
   meta.resolution = ReadNumber(root, "resolution", yaml_path);
   if (meta.resolution <= 0.0) Fail(yaml_path, "field 'resolution' must be > 0");
+  if (meta.resolution < kMinMapResolution || meta.resolution > kMaxMapResolution) {
+    Fail(yaml_path, "field 'resolution' (" + FormatNumber(meta.resolution) + " m/cell) must be in [" +
+                        FormatNumber(kMinMapResolution) + ", " + FormatNumber(kMaxMapResolution) + "] m/cell");
+  }
 
   const YAML::Node origin = root["origin"];
   if (!origin) Fail(yaml_path, "missing field 'origin'");
@@ -72,15 +132,24 @@ MapMetadata LoadMapMetadata(const std::string& yaml_path) {
   meta.origin = Pose2(xyz[0], xyz[1], xyz[2]);
 
   if (root["negate"]) {
-    try {
-      meta.negate = root["negate"].as<int>() != 0;
-    } catch (const YAML::Exception&) {
+    // 0 or 1 as map_server reads it, or a YAML boolean; a quoted string
+    // ('yes', "1") is text, not a flag.
+    const YAML::Node negate = root["negate"];
+    bool ok = negate.IsScalar() && negate.Tag() != "!";
+    if (ok) {
       try {
-        meta.negate = root["negate"].as<bool>();
+        const int value = negate.as<int>();
+        ok = value == 0 || value == 1;
+        meta.negate = value == 1;
       } catch (const YAML::Exception&) {
-        Fail(yaml_path, "field 'negate' must be 0 or 1");
+        try {
+          meta.negate = negate.as<bool>();
+        } catch (const YAML::Exception&) {
+          ok = false;
+        }
       }
     }
+    if (!ok) Fail(yaml_path, "field 'negate' must be 0 or 1 (or true / false)");
   }
   meta.occupied_thresh = ReadNumber(root, "occupied_thresh", yaml_path);
   meta.free_thresh = ReadNumber(root, "free_thresh", yaml_path);
@@ -145,8 +214,25 @@ OccupancyMap LoadMapFromYaml(const std::string& yaml_path) {
       meta.image[0] == '/' ? meta.image : DirectoryOf(yaml_path) + "/" + meta.image;
   std::ifstream probe(image_path);
   if (!probe) Fail(yaml_path, "image '" + image_path + "' does not exist or cannot be read");
-  const cv::Mat raw = cv::imread(image_path, cv::IMREAD_UNCHANGED);
+  // Refuse a map too large before decoding allocates it.
+  int header_width = 0, header_height = 0;
+  if (ImageSizeFromHeader(probe, &header_width, &header_height) &&
+      static_cast<double>(header_width) * header_height > kMaxMapCells) {
+    Fail(yaml_path, "image '" + image_path + "' is " + std::to_string(header_width) + "x" +
+                        std::to_string(header_height) + " cells, more than " + FormatNumber(kMaxMapCells) +
+                        " (a map of that size does not fit in memory with its likelihood field)");
+  }
+  cv::Mat raw;
+  try {
+    raw = cv::imread(image_path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    Fail(yaml_path, "image '" + image_path + "' cannot be decoded: " + e.err);
+  }
   if (raw.empty()) Fail(yaml_path, "image '" + image_path + "' is not a readable image");
+  if (static_cast<double>(raw.cols) * raw.rows > kMaxMapCells) {
+    Fail(yaml_path, "image '" + image_path + "' is " + std::to_string(raw.cols) + "x" + std::to_string(raw.rows) +
+                        " cells, more than " + FormatNumber(kMaxMapCells));
+  }
   if (raw.depth() != CV_8U) Fail(yaml_path, "image '" + image_path + "' must have 8-bit pixels");
 
   cv::Mat gray;

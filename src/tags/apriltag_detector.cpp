@@ -121,6 +121,9 @@ std::vector<TagDetection> AprilTagDetector::detect(const cv::Mat& gray8) {
   std::vector<TagDetection> out;
   if (gray8.empty()) return out;
   const AprilTagDetectorParams& p = impl_->params;
+  // libapriltag 3.3 crashes (SIGSEGV / SIGFPE) on images only a few pixels
+  // high after decimation; an image that small cannot hold a readable tag.
+  if (gray8.cols < MinImageSide(p) || gray8.rows < MinImageSide(p)) return out;
   // A view of the caller's pixels. libapriltag only reads them, except that
   // without decimation it blurs (quad_sigma != 0) the image it was given in
   // place, then decodes the blurred pixels: it gets a copy then.

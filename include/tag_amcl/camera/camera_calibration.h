@@ -10,6 +10,10 @@
 
 namespace tag_amcl {
 
+// The largest image side a calibration may have (a 16K sensor): larger ones
+// are typos that would allocate gigabytes of lookup tables.
+constexpr int kMaxCameraSide = 16384;
+
 struct CameraCalibration {
   int width = 0;
   int height = 0;

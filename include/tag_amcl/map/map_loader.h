@@ -16,6 +16,13 @@ class MapLoadError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Limits a map must keep: resolutions outside them are typos (the likelihood
+// field's distances are in cells), and a map of more cells does not fit in
+// memory with its likelihood field (10000 x 10000 cells: 500 m square at 5 cm).
+constexpr double kMinMapResolution = 0.001;  // m / cell
+constexpr double kMaxMapResolution = 10.0;   // m / cell
+constexpr double kMaxMapCells = 1e8;
+
 struct MapMetadata {
   std::string image;          // path as written in the YAML
   double resolution = 0.0;    // m / cell

@@ -15,7 +15,9 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -66,6 +68,13 @@ struct AprilTagDetectorParams {
 
 // Messages naming the field, the value and the rule; empty when valid.
 std::vector<std::string> ValidateAprilTagDetectorParams(const AprilTagDetectorParams& params);
+
+// The smallest image side detect() looks at: 16 pixels after decimation.
+// libapriltag 3.3 crashes on images a few pixels high after decimation, and
+// an image that small cannot hold a readable tag; detect() returns none.
+inline int MinImageSide(const AprilTagDetectorParams& params) {
+  return static_cast<int>(std::ceil(16.0 * std::max(1.0, params.quad_decimate)));
+}
 
 struct TagDetection {
   int id = 0;

@@ -24,6 +24,15 @@ bool Mentions(const std::vector<std::string>& messages, const std::string& what)
   return false;
 }
 
+// Issue 14: a calibration of 100000 x 100000 pixels ended in std::bad_alloc.
+TEST(CameraCalibrationTest, ImageSizesBeyondAnySensorAreRefused) {
+  CameraCalibration c = LoadCameraCalibration(kConfig + "c920_1280x720.yaml");
+  c.width = c.height = 100000;
+  EXPECT_TRUE(Mentions(ValidateCameraCalibration(c), "(100000x100000) must be 1 to 16384 a side"));
+  c.width = c.height = kMaxCameraSide;
+  EXPECT_TRUE(ValidateCameraCalibration(c).empty());
+}
+
 TEST(CameraCalibrationTest, ShippedC920FilesLoad) {
   for (const char* file : {"c920_1280x720.yaml", "c920_1920x1080.yaml"}) {
     const CameraCalibration c = LoadCameraCalibration(kConfig + file);

@@ -292,6 +292,34 @@ TEST_F(MapLoaderTest, UnknownMode) {
   expectError(write(Yaml("map.pgm", "mode: fancy\n")), {"'mode'", "fancy", "trinary"});
 }
 
+// Issue 14: values map_server would refuse, and sizes that cannot be loaded.
+TEST_F(MapLoaderTest, ResolutionOutsideWhatAMapCanHave) {
+  expectError(write(Yaml("map.pgm", "", "1e-9")), {"map.yaml", "'resolution'", "1e-09", "[0.001, 10]"});
+  expectError(write(Yaml("map.pgm", "", "50")), {"'resolution'", "[0.001, 10]"});
+  EXPECT_NO_THROW(LoadMapFromYaml(write(Yaml("map.pgm", "", "0.001"))));
+}
+
+TEST_F(MapLoaderTest, NegateMustBeAFlag) {
+  for (const std::string bad : {"'yes'", "\"1\"", "2", "-1", "[0]", "maybe"}) {
+    std::string yaml = Yaml("map.pgm");
+    yaml.replace(yaml.find("negate: 0"), 9, "negate: " + bad);
+    expectError(write(yaml), {"map.yaml", "'negate'", "0 or 1"});
+  }
+}
+
+TEST_F(MapLoaderTest, HugeImageIsRefusedFromItsHeaderNamingTheFile) {
+  // Headers claiming 100000 x 100000 pixels with almost no data: refused
+  // before decoding allocates 10 GB (OpenCV would only say "assertion failed").
+  dir_.writeText("huge.pgm", "P5\n# a comment\n100000 100000\n255\n" + std::string(64, '\x7f'));
+  expectError(dir_.writeText("m.yaml", Yaml("huge.pgm")), {"m.yaml", "huge.pgm", "100000x100000 cells"});
+  std::string png("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\x01\x86\xa0\0\x01\x86\xa0\x08\0\0\0\0", 33);
+  dir_.writeText("huge.png", png);
+  expectError(dir_.writeText("p.yaml", Yaml("huge.png")), {"p.yaml", "huge.png", "100000x100000 cells"});
+  // A PGM whose header is fine but whose pixels are missing.
+  dir_.writeText("short.pgm", "P5\n300 200\n255\n" + std::string(10, '\x7f'));
+  expectError(dir_.writeText("s.yaml", Yaml("short.pgm")), {"s.yaml", "short.pgm"});
+}
+
 // --- Real maps (shared data) ------------------------------------------------
 
 TEST(MapLoaderRealMaps, IntelBenchmarkMap) {

@@ -239,6 +239,27 @@ TEST(AprilTagDetectorTest, RefusesImagesThatAreNot8BitGray) {
   EXPECT_LT((in_view[0].corners[0] - in_copy[0].corners[0]).norm(), 1e-9);
 }
 
+// Issue 14: a 1x1 frame killed tag_localizer_node (libapriltag 3.3 crashes on
+// images a few pixels high after decimation). Every small size, each
+// decimation, with 1 and 4 threads: no detection, no crash.
+TEST(AprilTagDetectorTest, TinyImagesGiveNoDetectionAndNoCrash) {
+  for (double decimate : {1.0, 2.0, 3.0, 4.0}) {
+    for (int threads : {1, 4}) {
+      AprilTagDetectorParams params;
+      params.quad_decimate = decimate;
+      params.nthreads = threads;
+      AprilTagDetector detector(params);
+      const int min_side = MinImageSide(params);
+      EXPECT_EQ(min_side, static_cast<int>(16 * decimate));
+      for (int w : {1, 2, 3, 5, 8, min_side - 1, min_side, 640}) {
+        for (int h : {1, 2, 3, 5, 8, min_side - 1, min_side}) {
+          EXPECT_TRUE(detector.detect(cv::Mat(h, w, CV_8UC1, cv::Scalar(128))).empty()) << w << "x" << h;
+        }
+      }
+    }
+  }
+}
+
 // libapriltag blurs an undecimated input in place when quad_sigma != 0 (and
 // then decodes the blurred pixels): the caller's image must stay as it was,
 // and repeated calls on it must keep finding the tag with the same margin.
