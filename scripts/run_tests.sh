@@ -23,6 +23,6 @@ catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 run_
   2>&1 | tee "$WS/run_tests.log" | grep -E "^\[ *(RUN|OK|FAILED|PASSED) |^\[ROSTEST\]|SUMMARY|^ \* RESULT|FAILURE|Error" || true
 
 cd "$ROOT"
-/usr/bin/python3 -m pytest test/tools -q --junitxml="$RESULTS/tag_amcl/pytest-tools.xml" || true
+TAG_AMCL_WS="$WS" /usr/bin/python3 -m pytest test/tools -q --junitxml="$RESULTS/tag_amcl/pytest-tools.xml" || true
 
 exec /usr/bin/python3 "$ROOT/scripts/summarize_test_results.py" "$RESULTS"

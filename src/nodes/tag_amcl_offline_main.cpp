@@ -13,11 +13,13 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
+#include "tag_amcl/common/command_line.h"
 #include "tag_amcl/features/feature_map_builder.h"
 #include "tag_amcl/features/feature_map_io.h"
 #include "tag_amcl/features/landmark_reweighter.h"
@@ -165,44 +167,49 @@ int main(int argc, char** argv) {
   bool observe_only = false;
   bool has_pose = false;
   double pose[3] = {0, 0, 0};
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    auto next = [&](const char* name) -> std::string {
-      if (k + 1 >= argc) {
-        std::cerr << "tag_amcl_offline: " << name << " needs a value\n";
-        std::exit(2);
+  try {
+    for (int k = 1; k < argc; ++k) {
+      const std::string arg = argv[k];
+      auto next = [&](const char* name) -> std::string {
+        if (k + 1 >= argc) {
+          std::cerr << "tag_amcl_offline: " << name << " needs a value\n";
+          std::exit(2);
+        }
+        return argv[++k];
+      };
+      if (arg == "--bag") options.bag_path = next("--bag");
+      else if (arg == "--params") params_path = next("--params");
+      else if (arg == "--map") map_path = next("--map");
+      else if (arg == "--output") output_path = next("--output");
+      else if (arg == "--scan-topic") options.scan_topic = next("--scan-topic");
+      else if (arg == "--start") options.start_offset = tag_amcl::ParseNonNegativeArgument("--start", next("--start"));
+      else if (arg == "--duration") options.duration = tag_amcl::ParsePositiveArgument("--duration", next("--duration"));
+      else if (arg == "--set") {
+        const std::string kv = next("--set");
+        if (kv.rfind("landmarks.", 0) == 0) landmark_overrides.push_back(kv.substr(10));
+        else overrides.push_back(kv);
       }
-      return argv[++k];
-    };
-    if (arg == "--bag") options.bag_path = next("--bag");
-    else if (arg == "--params") params_path = next("--params");
-    else if (arg == "--map") map_path = next("--map");
-    else if (arg == "--output") output_path = next("--output");
-    else if (arg == "--scan-topic") options.scan_topic = next("--scan-topic");
-    else if (arg == "--start") options.start_offset = std::atof(next("--start").c_str());
-    else if (arg == "--duration") options.duration = std::atof(next("--duration").c_str());
-    else if (arg == "--set") {
-      const std::string kv = next("--set");
-      if (kv.rfind("landmarks.", 0) == 0) landmark_overrides.push_back(kv.substr(10));
-      else overrides.push_back(kv);
+      else if (arg == "--landmarks") landmarks_source = next("--landmarks");
+      else if (arg == "--landmark-log") landmark_log_path = next("--landmark-log");
+      else if (arg == "--landmark-residuals") landmark_residuals_path = next("--landmark-residuals");
+      else if (arg == "--landmark-observe-only") observe_only = true;
+      else if (arg == "--record-feature-map") record_path = next("--record-feature-map");
+      else if (arg == "--updates") updates_path = next("--updates");
+      else if (arg == "--initial-pose") {
+        for (double& v : pose) v = tag_amcl::ParseNumberArgument("--initial-pose", next("--initial-pose"));
+        has_pose = true;
+      } else if (arg == "-h" || arg == "--help") {
+        Usage();
+        return 0;
+      } else {
+        std::cerr << "tag_amcl_offline: unknown option " << arg << "\n";
+        Usage();
+        return 2;
+      }
     }
-    else if (arg == "--landmarks") landmarks_source = next("--landmarks");
-    else if (arg == "--landmark-log") landmark_log_path = next("--landmark-log");
-    else if (arg == "--landmark-residuals") landmark_residuals_path = next("--landmark-residuals");
-    else if (arg == "--landmark-observe-only") observe_only = true;
-    else if (arg == "--record-feature-map") record_path = next("--record-feature-map");
-    else if (arg == "--updates") updates_path = next("--updates");
-    else if (arg == "--initial-pose") {
-      for (double& v : pose) v = std::atof(next("--initial-pose").c_str());
-      has_pose = true;
-    } else if (arg == "-h" || arg == "--help") {
-      Usage();
-      return 0;
-    } else {
-      std::cerr << "tag_amcl_offline: unknown option " << arg << "\n";
-      Usage();
-      return 2;
-    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "tag_amcl_offline: " << e.what() << "\n";
+    return 2;
   }
   if (options.bag_path.empty() || params_path.empty()) {
     Usage();
@@ -211,17 +218,22 @@ int main(int argc, char** argv) {
 
   try {
     tag_amcl::YamlParamReader reader(params_path);
+    if (reader.fileIsEmpty()) {
+      throw std::runtime_error("parameter file " + params_path +
+                               " holds no parameter (empty or only comments); give the node's parameters, "
+                               "e.g. the robot's amcl file");
+    }
     for (const std::string& kv : overrides) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos) throw std::runtime_error("--set expects key=value, got '" + kv + "'");
-      reader.set(kv.substr(0, eq), kv.substr(eq + 1));
+      reader.set(kv.substr(0, eq), kv.substr(eq + 1), "--set " + kv);
     }
     if (has_pose) {
-      reader.set("initial_pose_x", std::to_string(pose[0]));
-      reader.set("initial_pose_y", std::to_string(pose[1]));
-      reader.set("initial_pose_a", std::to_string(pose[2]));
+      reader.set("initial_pose_x", std::to_string(pose[0]), "--initial-pose");
+      reader.set("initial_pose_y", std::to_string(pose[1]), "--initial-pose");
+      reader.set("initial_pose_a", std::to_string(pose[2]), "--initial-pose");
     }
-    if (!map_path.empty()) reader.set("map_file", map_path);
+    if (!map_path.empty()) reader.set("map_file", map_path, "--map");
     std::vector<std::string> errors;
     const tag_amcl::LocalizerNodeParams params = tag_amcl::LoadLocalizerNodeParams(&reader, &errors);
     if (!errors.empty()) {
@@ -344,6 +356,10 @@ int main(int argc, char** argv) {
         });
     std::printf("scans: %d (processed %d, without odometry %d)\n", summary.scans,
                 summary.scans_processed, summary.scans_without_odometry);
+    if (summary.scans_malformed > 0) {
+      std::fprintf(stderr, "tag_amcl_offline: warning: %d malformed scans skipped (the first: %s)\n",
+                   summary.scans_malformed, summary.first_malformed.c_str());
+    }
     std::printf("filter updates: %d, time in filter: %.2f s\n", summary.filter_updates,
                 summary.cpu_seconds_in_filter);
     std::printf("kidnaps declared: %d (recovered by hypotheses %d, cleared %d); local expansions %d\n", kidnaps,

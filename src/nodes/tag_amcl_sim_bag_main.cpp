@@ -8,9 +8,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tag_amcl/common/command_line.h"
 #include "tag_amcl/ros/sim_bag_writer.h"
 #include "tag_amcl/sim/scenario_loader.h"
 #include "tag_amcl/sim/simulator.h"
@@ -50,36 +52,41 @@ int main(int argc, char** argv) {
   bool has_seed = false, no_camera = false, no_omnicam = false;
   unsigned long long seed = 0;
   double duration = -1.0, camera_rate = -1.0, preview_scale = 0.5;
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    auto next = [&](const char* name) -> std::string {
-      if (k + 1 >= argc) {
-        std::cerr << "tag_amcl_sim_bag: " << name << " needs a value\n";
-        std::exit(2);
+  try {
+    for (int k = 1; k < argc; ++k) {
+      const std::string arg = argv[k];
+      auto next = [&](const char* name) -> std::string {
+        if (k + 1 >= argc) {
+          std::cerr << "tag_amcl_sim_bag: " << name << " needs a value\n";
+          std::exit(2);
+        }
+        return argv[++k];
+      };
+      if (arg == "--scenario") scenario_path = next("--scenario");
+      else if (arg == "--output") output = next("--output");
+      else if (arg == "--seed") {
+        seed = tag_amcl::ParseCountArgument("--seed", next("--seed"));
+        has_seed = true;
+      } else if (arg == "--duration") duration = tag_amcl::ParsePositiveArgument("--duration", next("--duration"));
+      else if (arg == "--no-camera") no_camera = true;
+      else if (arg == "--no-omnicam") no_omnicam = true;
+      else if (arg == "--camera-rate") camera_rate = tag_amcl::ParsePositiveArgument("--camera-rate", next("--camera-rate"));
+      else if (arg == "--compression") compression = next("--compression");
+      else if (arg == "--preview") preview_dir = next("--preview");
+      else if (arg == "--preview-times") preview_times = next("--preview-times");
+      else if (arg == "--preview-scale") preview_scale = tag_amcl::ParsePositiveArgument("--preview-scale", next("--preview-scale"));
+      else if (arg == "-h" || arg == "--help") {
+        Usage();
+        return 0;
+      } else {
+        std::cerr << "tag_amcl_sim_bag: unknown option " << arg << "\n";
+        Usage();
+        return 2;
       }
-      return argv[++k];
-    };
-    if (arg == "--scenario") scenario_path = next("--scenario");
-    else if (arg == "--output") output = next("--output");
-    else if (arg == "--seed") {
-      seed = std::strtoull(next("--seed").c_str(), nullptr, 10);
-      has_seed = true;
-    } else if (arg == "--duration") duration = std::atof(next("--duration").c_str());
-    else if (arg == "--no-camera") no_camera = true;
-    else if (arg == "--no-omnicam") no_omnicam = true;
-    else if (arg == "--camera-rate") camera_rate = std::atof(next("--camera-rate").c_str());
-    else if (arg == "--compression") compression = next("--compression");
-    else if (arg == "--preview") preview_dir = next("--preview");
-    else if (arg == "--preview-times") preview_times = next("--preview-times");
-    else if (arg == "--preview-scale") preview_scale = std::atof(next("--preview-scale").c_str());
-    else if (arg == "-h" || arg == "--help") {
-      Usage();
-      return 0;
-    } else {
-      std::cerr << "tag_amcl_sim_bag: unknown option " << arg << "\n";
-      Usage();
-      return 2;
     }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "tag_amcl_sim_bag: " << e.what() << "\n";
+    return 2;
   }
   if (scenario_path.empty() || (output.empty() && preview_dir.empty())) {
     Usage();

@@ -15,10 +15,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <unistd.h>
 #include <vector>
 
+#include "tag_amcl/common/command_line.h"
 #include "tag_amcl/experiments/simulated_run.h"
 #include "tag_amcl/ros/landmark_plugin_params.h"
 #include "tag_amcl/ros/localizer_node_params.h"
@@ -103,41 +105,46 @@ int main(int argc, char** argv) {
   long long seed = -1, filter_seed = -1;
   double duration = -1.0, camera_rate = -1.0;
   bool camera_timing = false;
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    auto next = [&](const char* name) -> std::string {
-      if (k + 1 >= argc) {
-        std::cerr << "tag_amcl_sim_run: " << name << " needs a value\n";
-        std::exit(2);
+  try {
+    for (int k = 1; k < argc; ++k) {
+      const std::string arg = argv[k];
+      auto next = [&](const char* name) -> std::string {
+        if (k + 1 >= argc) {
+          std::cerr << "tag_amcl_sim_run: " << name << " needs a value\n";
+          std::exit(2);
+        }
+        return argv[++k];
+      };
+      if (arg == "--scenario") scenario_path = next("--scenario");
+      else if (arg == "--params") params_path = next("--params");
+      else if (arg == "--tag-params") tag_params_path = next("--tag-params");
+      else if (arg == "--tag-map") tag_map_path = next("--tag-map");
+      else if (arg == "--output") output_path = next("--output");
+      else if (arg == "--method") method = next("--method");
+      else if (arg == "--seed") seed = static_cast<long long>(tag_amcl::ParseCountArgument("--seed", next("--seed")));
+      else if (arg == "--filter-seed") filter_seed = static_cast<long long>(tag_amcl::ParseCountArgument("--filter-seed", next("--filter-seed")));
+      else if (arg == "--duration") duration = tag_amcl::ParsePositiveArgument("--duration", next("--duration"));
+      else if (arg == "--camera-rate") camera_rate = tag_amcl::ParsePositiveArgument("--camera-rate", next("--camera-rate"));
+      else if (arg == "--set") {
+        const std::string kv = next("--set");
+        if (kv.rfind("landmarks.", 0) == 0) landmark_overrides.push_back(kv.substr(10));
+        else overrides.push_back(kv);
+      } else if (arg == "--landmarks") landmarks_source = next("--landmarks");
+      else if (arg == "--save-feature-map") save_feature_map = next("--save-feature-map");
+      else if (arg == "--record-feature-map") record_feature_map = next("--record-feature-map");
+      else if (arg == "--camera-timing") camera_timing = true;
+      else if (arg == "-h" || arg == "--help") {
+        Usage();
+        return 0;
+      } else {
+        std::cerr << "tag_amcl_sim_run: unknown option " << arg << "\n";
+        Usage();
+        return 2;
       }
-      return argv[++k];
-    };
-    if (arg == "--scenario") scenario_path = next("--scenario");
-    else if (arg == "--params") params_path = next("--params");
-    else if (arg == "--tag-params") tag_params_path = next("--tag-params");
-    else if (arg == "--tag-map") tag_map_path = next("--tag-map");
-    else if (arg == "--output") output_path = next("--output");
-    else if (arg == "--method") method = next("--method");
-    else if (arg == "--seed") seed = std::atoll(next("--seed").c_str());
-    else if (arg == "--filter-seed") filter_seed = std::atoll(next("--filter-seed").c_str());
-    else if (arg == "--duration") duration = std::atof(next("--duration").c_str());
-    else if (arg == "--camera-rate") camera_rate = std::atof(next("--camera-rate").c_str());
-    else if (arg == "--set") {
-      const std::string kv = next("--set");
-      if (kv.rfind("landmarks.", 0) == 0) landmark_overrides.push_back(kv.substr(10));
-      else overrides.push_back(kv);
-    } else if (arg == "--landmarks") landmarks_source = next("--landmarks");
-    else if (arg == "--save-feature-map") save_feature_map = next("--save-feature-map");
-    else if (arg == "--record-feature-map") record_feature_map = next("--record-feature-map");
-    else if (arg == "--camera-timing") camera_timing = true;
-    else if (arg == "-h" || arg == "--help") {
-      Usage();
-      return 0;
-    } else {
-      std::cerr << "tag_amcl_sim_run: unknown option " << arg << "\n";
-      Usage();
-      return 2;
     }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "tag_amcl_sim_run: " << e.what() << "\n";
+    return 2;
   }
   if (scenario_path.empty() || params_path.empty() ||
       (method != "proposed" && method != "classic" && method != "tracking")) {

@@ -9,7 +9,7 @@
 namespace tag_amcl {
 
 void ParamReader::typeError(const std::string& key, const char* type) {
-  errors_.push_back(sourceName() + ": '" + key + "' must be " + type);
+  errors_.push_back(sourceOf(key) + ": '" + key + "' must be " + type);
 }
 
 bool ParamReader::get(const std::string& key, double* value) {
@@ -64,6 +64,12 @@ YamlParamReader::YamlParamReader(const std::string& path) : path_(path) {
   }
   if (root_.IsNull()) root_ = YAML::Node(YAML::NodeType::Map);
   if (!root_.IsMap()) throw std::runtime_error("parameter file " + path + " must be a mapping of key: value");
+  file_keys_ = root_.size();
+}
+
+std::string YamlParamReader::sourceOf(const std::string& key) const {
+  const auto origin = origins_.find(key);
+  return origin == origins_.end() ? sourceName() : origin->second;
 }
 
 bool YamlParamReader::hasKey(const std::string& key) const { return bool(root_[key]); }

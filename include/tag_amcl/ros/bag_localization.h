@@ -32,12 +32,15 @@ struct BagRunSummary {
   int scans = 0;            // scans read in the range
   int scans_processed = 0;  // scans with odometry available
   int scans_without_odometry = 0;
+  int scans_malformed = 0;      // refused by LaserScanProblem
+  std::string first_malformed;  // why the first of them was
   int filter_updates = 0;
   double cpu_seconds_in_filter = 0.0;
 };
 
-// Throws std::runtime_error with one line for an unreadable bag, a missing
-// topic or missing transforms at the first scan.
+// Throws std::runtime_error with one line naming the bag for an unreadable or
+// corrupted bag, a missing topic or one of another type, no scan in the range,
+// only malformed scans, or no odometry at any scan.
 BagRunSummary RunLocalizerOnBag(const BagRunOptions& options, const LocalizerNodeParams& params,
                                 Localizer* localizer,
                                 const std::function<void(const ScanRecord&)>& on_scan);

@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <ros/node_handle.h>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -30,6 +31,8 @@ class ParamReader {
   std::vector<std::string> unusedKeys() const;
   // Where the values come from, for messages ("parameter", "file x.yaml").
   virtual std::string sourceName() const = 0;
+  // Where this key's value comes from (a command-line override names its option).
+  virtual std::string sourceOf(const std::string& key) const { (void)key; return sourceName(); }
 
  protected:
   virtual bool hasKey(const std::string& key) const = 0;
@@ -50,9 +53,16 @@ class YamlParamReader : public ParamReader {
  public:
   // Throws std::runtime_error with one line when the file is missing or malformed.
   explicit YamlParamReader(const std::string& path);
-  // Overrides or adds a key (command-line options of the offline tool).
-  void set(const std::string& key, const std::string& value) { root_[key] = value; }
+  // Overrides or adds a key (command-line options of the offline tool);
+  // errors in its value name `origin` instead of the file.
+  void set(const std::string& key, const std::string& value, const std::string& origin = "--set") {
+    root_[key] = value;
+    origins_[key] = origin;
+  }
+  // The file held no key at all (an empty file, or only comments).
+  bool fileIsEmpty() const { return file_keys_ == 0; }
   std::string sourceName() const override { return "file " + path_; }
+  std::string sourceOf(const std::string& key) const override;
 
  protected:
   bool hasKey(const std::string& key) const override;
@@ -65,6 +75,8 @@ class YamlParamReader : public ParamReader {
  private:
   std::string path_;
   YAML::Node root_;
+  size_t file_keys_ = 0;
+  std::map<std::string, std::string> origins_;
 };
 
 // Private parameters of a node (~key).

@@ -114,12 +114,28 @@ TEST_F(YamlParamReaderTest, SetOverridesAndAdds) {
   EXPECT_TRUE(r.errors().empty());
 }
 
+TEST_F(YamlParamReaderTest, ErrorsInOverridesNameTheOptionNotTheFile) {
+  YamlParamReader r(write("max_particles: 100\nmin_particles: many\n"));
+  r.set("max_particles", "abc", "--set max_particles=abc");
+  int n = 0;
+  EXPECT_FALSE(r.get("max_particles", &n));
+  EXPECT_FALSE(r.get("min_particles", &n));
+  ASSERT_EQ(r.errors().size(), 2u);
+  EXPECT_EQ(r.errors()[0], "--set max_particles=abc: 'max_particles' must be an integer");
+  EXPECT_NE(r.errors()[1].find("params.yaml: 'min_particles'"), std::string::npos) << r.errors()[1];
+  EXPECT_FALSE(r.fileIsEmpty());
+}
+
 TEST_F(YamlParamReaderTest, EmptyFileHasNoKeys) {
   YamlParamReader r(write(""));
+  EXPECT_TRUE(r.fileIsEmpty());
   EXPECT_TRUE(r.unusedKeys().empty());
   double d = 0;
   EXPECT_FALSE(r.get("x", &d));
   EXPECT_NE(r.sourceName().find("params.yaml"), std::string::npos);
+  r.set("map_file", "m.yaml");
+  EXPECT_TRUE(r.fileIsEmpty());  // overrides are not the file's
+  EXPECT_TRUE(YamlParamReader(write("# only a comment\n")).fileIsEmpty());
 }
 
 TEST_F(YamlParamReaderTest, MissingFileThrows) {
