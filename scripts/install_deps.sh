@@ -30,7 +30,7 @@ PACKAGES=(
   librosbag-dev python3-rosbag python3-rostest librostest-dev
   python3-rospy python3-roslaunch
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  python3-matplotlib python3-numpy python3-scipy python3-yaml python3-pytest
+  python3-matplotlib python3-numpy python3-scipy python3-yaml python3-pytest python3-pil
   time
 )
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/map/map_loader.h"
+#include "tag_amcl/ros/message_checks.h"
 #include "tag_amcl/ros/msg_conversion.h"
 #include "tag_amcl/ros/node_constants.h"
 #include "tag_amcl/ros/param_reader.h"
@@ -181,12 +182,15 @@ void LocalizerNode::applyStartupPose() {
 
 void LocalizerNode::mapReceived(const nav_msgs::OccupancyGridConstPtr& msg) {
   if (params_.first_map_only && map_received_) return;
-  if (msg->info.width == 0 || msg->info.height == 0 ||
+  const double cells = static_cast<double>(msg->info.width) * msg->info.height;
+  if (msg->info.width == 0 || msg->info.height == 0 || cells > kMaxMapCells ||
       msg->data.size() != static_cast<size_t>(msg->info.width) * msg->info.height ||
-      !(msg->info.resolution > 0.0f)) {
-    ROS_ERROR("tag_amcl: ignoring malformed map on %s (%ux%u, %zu cells, resolution %f)",
-              map_subscriber_.getTopic().c_str(), msg->info.width, msg->info.height,
-              msg->data.size(), msg->info.resolution);
+      !(msg->info.resolution >= kMinMapResolution && msg->info.resolution <= kMaxMapResolution) ||
+      !ToPose2(msg->info.origin).isFinite()) {
+    ROS_ERROR("tag_amcl: ignoring malformed map on %s (%ux%u, %zu cells, resolution %g m/cell; at most %.0g "
+              "cells, resolution %g to %g, a finite origin)",
+              map_subscriber_.getTopic().c_str(), msg->info.width, msg->info.height, msg->data.size(),
+              msg->info.resolution, kMaxMapCells, kMinMapResolution, kMaxMapResolution);
     return;
   }
   if (StripSlash(msg->header.frame_id) != params_.global_frame_id) {
@@ -248,11 +252,27 @@ void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
     return;
   }
   const ros::Time now = ros::Time::now();
-  // Right after time jumped back, scans still in flight from the old
-  // timeline are stamped ahead of the clock: they belong to no odometry.
-  if (msg->header.stamp > now + ros::Duration(1.0) &&
-      (ros::WallTime::now() - last_time_jump_).toSec() < 5.0) {
+  const std::string problem = LaserScanProblem(*msg);
+  if (!problem.empty()) {
+    if (scan_problems_.shouldLog(problem)) {
+      ROS_WARN("tag_amcl: ignoring a malformed scan in frame '%s': %s", msg->header.frame_id.c_str(), problem.c_str());
+    }
     return;
+  }
+  // A scan from far ahead of the clock must never become the reference that
+  // later scans are compared with. Right after time jumped back, scans still
+  // in flight from the old timeline are ahead too: expected, not worth a word.
+  const std::string stamp_problem = StampProblem(msg->header.stamp, now, kMaxStampAheadOfClock);
+  if (!stamp_problem.empty()) {
+    if ((ros::WallTime::now() - last_time_jump_).toSec() >= 5.0) {
+      ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring a scan in frame '%s': %s", msg->header.frame_id.c_str(),
+                        stamp_problem.c_str());
+    }
+    return;
+  }
+  const std::string intensities = IntensitiesProblem(*msg);
+  if (!intensities.empty()) {
+    ROS_WARN_THROTTLE(30.0, "tag_amcl: scan in frame '%s': %s", msg->header.frame_id.c_str(), intensities.c_str());
   }
   scan_queue_->push(msg, now);
   processPendingScans();
@@ -310,7 +330,7 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
     ROS_WARN("tag_amcl: %s (%zu particles)", localizer_->transitionReason().c_str(),
              localizer_->particles().size());
   }
-  if (update.filter_updated && update.used_beams == 0) {
+  if ((update.filter_updated && update.used_beams == 0) || !HasUsableRange(*msg)) {
     ROS_WARN_THROTTLE(5.0,
                       "tag_amcl: scan at %.3f has no usable range (%zu readings, all NaN, inf or "
                       "outside [%.2f, %.2f] m); odometry only",
@@ -380,7 +400,7 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   }
   status.w_slow = localizer_->wSlow();
   status.w_fast = localizer_->wFast();
-  status.last_seed_age = last_seed_stamp_.isZero() ? -1.0 : std::max(0.0, (stamp - last_seed_stamp_).toSec());
+  status.last_seed_age = last_seed_stamp_.isZero() ? -1.0 : std::max(0.0, SecondsAfter(stamp, last_seed_stamp_));
   status.update_count = localizer_->updateCount();
   status.reason = localizer_->transitionReason();
   status.scan_fit = last_consistency_.fitFraction();
@@ -421,6 +441,11 @@ void LocalizerNode::initialPoseReceived(const geometry_msgs::PoseWithCovarianceS
   // The pose is for its stamp; the robot may have moved since. Carry it
   // forward by the odometry between then and now (amcl does the same).
   if (!msg->header.stamp.isZero()) {
+    const std::string stamp_problem = StampProblem(msg->header.stamp, ros::Time::now(), kMaxStampAheadOfClock);
+    if (!stamp_problem.empty()) {
+      ROS_WARN("tag_amcl: ignoring initial pose: %s (stamp 0 means now)", stamp_problem.c_str());
+      return;
+    }
     try {
       const geometry_msgs::TransformStamped motion = tf_buffer_->lookupTransform(
           params_.base_frame_id, msg->header.stamp, params_.base_frame_id, ros::Time(0),
@@ -474,6 +499,11 @@ void LocalizerNode::tagSeedReceived(const geometry_msgs::PoseWithCovarianceStamp
     ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring tag seed with non-finite values or negative variances");
     return;
   }
+  const std::string stamp_problem = StampProblem(msg->header.stamp, ros::Time::now(), kMaxStampAheadOfClock);
+  if (!stamp_problem.empty()) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring tag seed: %s", stamp_problem.c_str());
+    return;
+  }
   ++seeds_received_;
   pending_seed_ = msg;  // a newer seed replaces one still waiting
   submitPendingSeed();
@@ -489,7 +519,7 @@ bool LocalizerNode::submitPendingSeed() {
   if (!lookupOdomPose(exposure, &seed.odom_at_stamp, &error)) {
     // Odometry at the image stamp may not have arrived yet: retry with the
     // next scan, unless the seed is older than anything tf still holds.
-    if ((ros::Time::now() - stamp).toSec() > params_.scan_tf_timeout) {
+    if (SecondsAfter(ros::Time::now(), stamp) > params_.scan_tf_timeout) {
       ROS_WARN("tag_amcl: dropped the tag seed stamped %.3f: no odometry (%s -> %s) at its stamp: %s",
                stamp.toSec(), params_.odom_frame_id.c_str(), params_.base_frame_id.c_str(),
                error.c_str());

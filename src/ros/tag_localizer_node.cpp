@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "tag_amcl/ros/message_checks.h"
 #include "tag_amcl/ros/msg_conversion.h"
 #include "tag_amcl/ros/node_constants.h"
 #include "tag_amcl/ros/tag_msg_conversion.h"
@@ -101,6 +102,14 @@ void TagLocalizerNode::cameraInfoReceived(const sensor_msgs::CameraInfoConstPtr&
 
 void TagLocalizerNode::imageReceived(const sensor_msgs::ImageConstPtr& msg) {
   const ros::WallTime started = ros::WallTime::now();
+  const std::string problem = ImageProblem(*msg);
+  if (!problem.empty()) {
+    if (input_problems_.shouldLog(problem)) {
+      ROS_ERROR("tag_localizer: ignoring a malformed image on %s: %s", image_subscriber_.getTopic().c_str(),
+                problem.c_str());
+    }
+    return;
+  }
   cv_bridge::CvImageConstPtr image;
   try {
     image = cv_bridge::toCvShare(msg, sensor_msgs::image_encodings::MONO8);
@@ -114,6 +123,14 @@ void TagLocalizerNode::imageReceived(const sensor_msgs::ImageConstPtr& msg) {
 
 void TagLocalizerNode::compressedImageReceived(const sensor_msgs::CompressedImageConstPtr& msg) {
   const ros::WallTime started = ros::WallTime::now();
+  const std::string problem = CompressedImageProblem(*msg);
+  if (!problem.empty()) {
+    if (input_problems_.shouldLog(problem)) {
+      ROS_ERROR("tag_localizer: ignoring a compressed image on %s: %s", compressed_subscriber_.getTopic().c_str(),
+                problem.c_str());
+    }
+    return;
+  }
   cv::Mat gray;
   try {
     gray = cv::imdecode(msg->data, cv::IMREAD_GRAYSCALE);
@@ -148,6 +165,14 @@ void TagLocalizerNode::processFrame(const cv::Mat& gray, const std_msgs::Header&
   if (!localizer_) {
     ROS_WARN_THROTTLE(5.0, "tag_localizer: no camera_info on %s yet; image skipped",
                       camera_info_subscriber_.getTopic().c_str());
+    return;
+  }
+  // A seed stamped far ahead of the clock would be refused downstream; say
+  // here which camera sends such stamps.
+  const std::string stamp_problem = StampProblem(header.stamp, ros::Time::now(), kMaxStampAheadOfClock);
+  if (!stamp_problem.empty()) {
+    ROS_WARN_THROTTLE(5.0, "tag_localizer: image from '%s' skipped: %s", header.frame_id.c_str(),
+                      stamp_problem.c_str());
     return;
   }
   if (gray.cols != static_cast<int>(camera_info_->width) ||
@@ -194,7 +219,7 @@ void TagLocalizerNode::processFrame(const cv::Mat& gray, const std_msgs::Header&
   base_header.frame_id = params_.base_frame_id;
   tag_amcl::TagDetectionArray detections = ToTagDetectionArray(result, header);
   detections.processing_time = (ros::WallTime::now() - started).toSec();
-  detections.latency = (ros::Time::now() - header.stamp).toSec();
+  detections.latency = SecondsAfter(ros::Time::now(), header.stamp);
   detections_publisher_.publish(detections);
   if (!result.stations.empty()) stations_publisher_.publish(ToStationPoseArray(result, base_header));
   if (params_.publish_markers && marker_publisher_.getNumSubscribers() > 0) {

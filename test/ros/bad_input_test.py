@@ -17,6 +17,12 @@ data returns:
   45  odometry late by a few scans right after that outage: all processed,
       and tracking again after the outage
   50  scans in a frame tf does not know
+  52  malformed scans (ranges and angles disagree, angle_increment 0 or of the
+      wrong sign, NaN angle_min / range_max): refused with the field named,
+      none of them processed
+  55  one scan, one tag seed and one initial pose stamped 4e9 s (far ahead of
+      the clock; such a scan killed the node): refused, and the scans after
+      it are processed (it did not become the reference)
   60  time jumps backwards (a looping bag): the filter restarts at
       initial_pose (status shows the re-initialization), tracks again, and no
       tf error follows
@@ -277,6 +283,56 @@ class BadInputTest(unittest.TestCase):
         self.assert_responsive()
         self.sim.set(scan_frame="laser", scan_every=2)
         self.wait_tracking("after scans in an unknown frame")
+
+    def test_52_malformed_scans(self):
+        kinds = [
+            ("ranges", lambda m: setattr(m, "ranges", m.ranges[:-40])),
+            ("angle_increment is 0", lambda m: setattr(m, "angle_increment", 0.0)),
+            ("wrong sign", lambda m: setattr(m, "angle_increment", -m.angle_increment)),
+            ("must be finite", lambda m: setattr(m, "angle_min", float("nan"))),
+            ("range_max", lambda m: setattr(m, "range_max", float("nan"))),
+        ]
+        said = set()
+        for pattern, mutate in kinds:
+            start = self.rosout.count()
+            self.sim.set(scan_mutator=mutate)
+            first = len(self.sim.scan_stamps)  # every scan from here on is malformed ...
+            warning = self.expect_warning(r"ignoring a malformed scan in frame 'laser'", start)
+            self.assertIn(pattern, warning.msg)
+            said.add(warning.msg)
+            self.assertTrue(self.sim.wait_scans(3))
+            end = len(self.sim.scan_stamps)  # ... up to here at least
+            self.sim.set(scan_mutator=None)
+            refused = self.sim.scan_stamps[first:end]
+            self.assertTrue(self.sim.wait_scans(3))
+            processed = [s for s in refused if s not in self.scans_without_map_to_odom(refused)]
+            self.assertEqual(processed, [], "malformed scans (%s) were processed" % pattern)
+            self.assert_responsive()
+        print("malformed-scan warnings: %s" % sorted(said))
+        self.wait_tracking("after malformed scans")
+
+    def test_55_stamps_far_ahead_of_the_clock(self):
+        far = rospy.Time(4000000000)
+        start = self.rosout.count()
+        self.sim.publish_extra_scan(far)
+        warning = self.expect_warning(r"ignoring a scan in frame 'laser': stamped 4000000000", start)
+        self.assertIn("ahead of the clock", warning.msg)
+        # The regular scans after it are processed: it did not become the reference.
+        first = len(self.sim.scan_stamps)
+        self.assertTrue(self.sim.wait_scans(5))
+        after = self.sim.scan_stamps[first:]
+        self.assertEqual(self.wait_processed(after), [], "scans after the far-future one were dropped")
+        seed = support.initial_pose_msg(self.sim.start_pose, stamp=far, variances=(0.01, 0.01, 0.01))
+        seeds = rospy.Publisher("/tag_seed", PoseWithCovarianceStamped, queue_size=1)
+        poses = rospy.Publisher("/initialpose", PoseWithCovarianceStamped, queue_size=1)
+        self.assertTrue(support.wait_until(
+            lambda: seeds.get_num_connections() > 0 and poses.get_num_connections() > 0, 10.0))
+        seeds.publish(seed)
+        self.expect_warning(r"ignoring tag seed: stamped 4000000000", start)
+        poses.publish(seed)
+        self.expect_warning(r"ignoring initial pose: stamped 4000000000", start)
+        self.assert_responsive()
+        self.wait_tracking("after messages from the far future")
 
     def test_60_time_jumps_backwards(self):
         node = "/" + NODE

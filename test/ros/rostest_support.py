@@ -322,7 +322,8 @@ class SimRobot:
 
     Test hooks (under `lock`, see set()): moving, speed, scan_every,
     publish_odom, tf_after_scan, scan_frame, scan_filter (a function
-    ranges -> ranges, e.g. NaNs), scan_empty.
+    ranges -> ranges, e.g. NaNs), scan_empty, scan_mutator (a function that
+    edits each LaserScan message in place, e.g. its angle fields).
     """
 
     CENTER = (4.6, 3.1)
@@ -346,6 +347,7 @@ class SimRobot:
         self.scan_frame = "laser"
         self.scan_filter = None
         self.scan_empty = False
+        self.scan_mutator = None
         self.tf_after_scan = False  # publish each step's odometry right after its scan
         self.scan_stamps = []  # every scan published, in order
         self.time = self.START_TIME
@@ -469,7 +471,16 @@ class SimRobot:
         if scan is not None and not self.tf_after_scan:
             self._publish_scan(scan)
 
+    def publish_extra_scan(self, stamp):
+        """One valid scan of the current pose with the given stamp, between the regular ones
+        (not counted in scan_stamps)."""
+        with self.lock:
+            msg = self._scan(stamp, self.pose_at_tau(self.tau))
+            self.scan_pub.publish(msg)
+
     def _publish_scan(self, scan):
+        if self.scan_mutator is not None:
+            self.scan_mutator(scan)
         self.scan_pub.publish(scan)
         self.scan_stamps.append(scan.header.stamp)
         self.scans_published += 1

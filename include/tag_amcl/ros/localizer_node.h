@@ -23,6 +23,7 @@
 #include "tag_amcl/ros/localizer_node_params.h"
 #include "tag_amcl/ros/measurement_model.h"
 #include "tag_amcl/ros/measurement_plugin_list.h"
+#include "tag_amcl/ros/reason_throttle.h"
 #include "tag_amcl/ros/scan_queue.h"
 
 namespace tag_amcl {
@@ -85,6 +86,7 @@ class LocalizerNode {
   ros::Time last_clock_;
   ros::WallTime last_particle_publish_;
   ros::WallTime last_time_jump_;
+  ReasonThrottle scan_problems_{5.0};  // malformed scans: one line per fault per 5 s
   ros::Time last_scan_received_;
   bool map_received_ = false;
   LocalizationState last_state_ = LocalizationState::kUninitialized;

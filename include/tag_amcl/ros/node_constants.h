@@ -16,4 +16,8 @@ constexpr char kNoMotionUpdateService[] = "request_nomotion_update";
 constexpr char kTagSeedTopic[] = "tag_seed";
 constexpr char kReseedService[] = "reseed_from_tags";  // private: ~reseed_from_tags
 
+// Messages stamped further ahead of the clock than this are refused (s): more
+// than any clock skew between a sensor's computer and ours.
+constexpr double kMaxStampAheadOfClock = 1.0;
+
 }  // namespace tag_amcl

@@ -17,6 +17,7 @@
 #include <opencv2/core/mat.hpp>
 #include <string>
 
+#include "tag_amcl/ros/reason_throttle.h"
 #include "tag_amcl/ros/tag_localizer_node_params.h"
 #include "tag_amcl/tags/tag_frame_localizer.h"
 
@@ -52,6 +53,7 @@ class TagLocalizerNode {
   ros::Publisher seed_publisher_, detections_publisher_, stations_publisher_, marker_publisher_;
 
   uint64_t frames_ = 0, seeds_ = 0;
+  ReasonThrottle input_problems_{5.0};  // malformed frames: one line per fault per 5 s
 };
 
 }  // namespace tag_amcl
