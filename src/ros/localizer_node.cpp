@@ -139,11 +139,24 @@ void LocalizerNode::installMap(std::shared_ptr<const OccupancyMap> map) {
   if (map->countFree() == 0) {
     ROS_WARN("tag_amcl: the map has no free cell: global localization and recovery are disabled");
   }
+  // A new map while localized: start the new filter from the estimate (amcl
+  // restarts from its last saved pose), not from the startup pose.
+  const bool had_estimate = localizer_ && localizer_->hasEstimate();
+  const Pose2 last_pose = had_estimate ? localizer_->estimate() : Pose2();
+  const Eigen::Matrix3d last_covariance =
+      had_estimate ? localizer_->covariance() : Eigen::Matrix3d(Eigen::Matrix3d::Identity());
   localizer_ = std::make_unique<Localizer>(params_.localizer, map);
   loadMeasurementPlugins(map);
   map_received_ = true;
   laser_mounts_.clear();
-  applyStartupPose();
+  if (had_estimate && last_pose.isFinite() && last_covariance.allFinite()) {
+    localizer_->setPose(last_pose, last_covariance);
+    ROS_INFO("tag_amcl: new map: the filter restarts from the last estimate (%.3f, %.3f, %.3f)", last_pose.x,
+             last_pose.y, last_pose.yaw);
+    publishStatus(ros::Time::now());
+  } else {
+    applyStartupPose();
+  }
 }
 
 void LocalizerNode::loadMeasurementPlugins(const std::shared_ptr<const OccupancyMap>& map) {
@@ -270,6 +283,13 @@ void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
     }
     return;
   }
+  // Stale: much older than the last scan processed. Refused before it can
+  // wait in the queue for odometry tf no longer holds, blocking newer scans.
+  if (!last_scan_stamp_.isZero() && SecondsAfter(last_scan_stamp_, msg->header.stamp) > kStaleScanAge) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring a scan stamped %.3f, older than the previous one (%.3f)",
+                      msg->header.stamp.toSec(), last_scan_stamp_.toSec());
+    return;
+  }
   const std::string intensities = IntensitiesProblem(*msg);
   if (!intensities.empty()) {
     ROS_WARN_THROTTLE(30.0, "tag_amcl: scan in frame '%s': %s", msg->header.frame_id.c_str(), intensities.c_str());
@@ -296,7 +316,7 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   const ros::Time stamp = msg->header.stamp;
   // Scans arrive in stamp order; one much older than the last processed is
   // stale (a slightly older one is harmless: odometry moves either way).
-  if (!last_scan_stamp_.isZero() && stamp + ros::Duration(1.0) < last_scan_stamp_) {
+  if (!last_scan_stamp_.isZero() && SecondsAfter(last_scan_stamp_, stamp) > kStaleScanAge) {
     ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring a scan stamped %.3f, older than the previous one (%.3f)",
                       stamp.toSec(), last_scan_stamp_.toSec());
     return;

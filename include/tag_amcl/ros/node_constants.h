@@ -19,5 +19,8 @@ constexpr char kReseedService[] = "reseed_from_tags";  // private: ~reseed_from_
 // Messages stamped further ahead of the clock than this are refused (s): more
 // than any clock skew between a sensor's computer and ours.
 constexpr double kMaxStampAheadOfClock = 1.0;
+// A scan older than the last one processed by more than this (s) is stale
+// (a slightly older one is harmless: odometry moves either way).
+constexpr double kStaleScanAge = 1.0;
 
 }  // namespace tag_amcl
