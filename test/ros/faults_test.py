@@ -73,23 +73,6 @@ def load_map(yaml_path):
     return grid
 
 
-def scenario_copy(name, directory, camera_rate):
-    """scenarios/NAME.yaml with absolute paths and the camera at `camera_rate` (CPU)."""
-    source = os.path.join(support.package_source_dir(), "scenarios", name + ".yaml")
-    with open(source) as f:
-        scenario = yaml.safe_load(f)
-    here = os.path.dirname(source)
-    scenario["world"]["map"] = os.path.normpath(os.path.join(here, scenario["world"]["map"]))
-    sensors = scenario["sensors"]
-    for camera in ("camera", "omnicam"):
-        sensors[camera]["calibration"] = os.path.normpath(os.path.join(here, sensors[camera]["calibration"]))
-    sensors["camera"]["rate"] = camera_rate
-    path = os.path.join(directory, name + ".yaml")
-    with open(path, "w") as f:
-        yaml.safe_dump(scenario, f)
-    return path
-
-
 class Relay:
     """Between the simulator and the nodes: /sim/scan -> /scan, /sim/camera/* -> /camera/*,
     /tf_sim -> /tf; each can be stopped, and the tf delayed by some seconds of ROS time."""
@@ -190,7 +173,7 @@ class FaultsTest(unittest.TestCase):
         cls.tag_params["tag_map"] = os.path.join(root, "config", "tags", "factory.yaml")
         cls.amcl = support.NodeProcess(AMCL, amcl_params, log_dir=cls.tmp)
         cls.tags = cls.start_tag_localizer()
-        scenario = scenario_copy("factory", cls.tmp, camera_rate=5.0)
+        scenario = support.scenario_copy("factory", cls.tmp, camera_rate=5.0)
         cls.sim = support.NodeProcess(
             "tag_amcl_sim", {"scenario": scenario, "omnicam": False, "rate_factor": 1.0},
             args=["scan:=/sim/scan", "camera/image_raw:=/sim/camera/image_raw",

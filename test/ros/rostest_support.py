@@ -26,6 +26,7 @@ import numpy as np
 import rospkg
 import rospy
 import tf2_ros
+import yaml
 from geometry_msgs.msg import PoseWithCovarianceStamped, TransformStamped
 from rosgraph_msgs.msg import Clock, Log
 from sensor_msgs.msg import LaserScan
@@ -593,10 +594,33 @@ def wait_for_subscriber(node_name, topic, timeout=20.0):
 SCENARIO_START_TIME = 1000.0  # s, start_time of every scenario in scenarios/
 
 
+def scenario_copy(name, directory, camera_rate=None, camera_calibration=None):
+    """scenarios/NAME.yaml written into `directory` with absolute paths, the camera's rate
+    and calibration (a path relative to the package) changed if given; returns its path."""
+    source = os.path.join(package_source_dir(), "scenarios", name + ".yaml")
+    with open(source) as f:
+        scenario = yaml.safe_load(f)
+    here = os.path.dirname(source)
+    scenario["world"]["map"] = os.path.normpath(os.path.join(here, scenario["world"]["map"]))
+    sensors = scenario["sensors"]
+    for camera in ("camera", "omnicam"):
+        sensors[camera]["calibration"] = os.path.normpath(os.path.join(here, sensors[camera]["calibration"]))
+    if camera_rate is not None:
+        sensors["camera"]["rate"] = camera_rate
+    if camera_calibration is not None:
+        sensors["camera"]["calibration"] = os.path.join(package_source_dir(), camera_calibration)
+    path = os.path.join(directory, name + ".yaml")
+    with open(path, "w") as f:
+        yaml.safe_dump(scenario, f)
+    return path
+
+
 def write_sim_bag(scenario, path, camera_rate, duration=None, timeout=300):
-    """Writes scenarios/<scenario>.yaml as a bag (no omnicamera) with tag_amcl_sim_bag."""
-    command = [node_executable("tag_amcl_sim_bag"), "--scenario",
-               os.path.join(package_source_dir(), "scenarios", scenario + ".yaml"),
+    """Writes scenarios/<scenario>.yaml (or the scenario file `scenario` names) as a bag
+    (no omnicamera) with tag_amcl_sim_bag."""
+    scenario_path = scenario if scenario.endswith(".yaml") else os.path.join(
+        package_source_dir(), "scenarios", scenario + ".yaml")
+    command = [node_executable("tag_amcl_sim_bag"), "--scenario", scenario_path,
                "--output", path, "--camera-rate", str(camera_rate), "--no-omnicam"]
     if duration is not None:
         command += ["--duration", str(duration)]
