@@ -171,14 +171,20 @@ class FaultsTest(unittest.TestCase):
         with open(os.path.join(root, "config", "tag_localizer.yaml")) as f:
             cls.tag_params = yaml.safe_load(f)
         cls.tag_params["tag_map"] = os.path.join(root, "config", "tags", "factory.yaml")
-        cls.amcl = support.NodeProcess(AMCL, amcl_params, log_dir=cls.tmp)
-        cls.tags = cls.start_tag_localizer()
         scenario = support.scenario_copy("factory", cls.tmp, camera_rate=5.0)
-        cls.sim = support.NodeProcess(
-            "tag_amcl_sim", {"scenario": scenario, "omnicam": False, "rate_factor": 1.0},
-            args=["scan:=/sim/scan", "camera/image_raw:=/sim/camera/image_raw",
-                  "camera/camera_info:=/sim/camera/camera_info", "/tf:=/tf_sim"],
-            executable=support.node_executable("tag_amcl_sim_node"), log_dir=cls.tmp)
+        cls.amcl = support.NodeProcess(AMCL, amcl_params, log_dir=cls.tmp)
+        try:
+            cls.tags = cls.start_tag_localizer()
+            cls.sim = support.NodeProcess(
+                "tag_amcl_sim", {"scenario": scenario, "omnicam": False, "rate_factor": 1.0},
+                args=["scan:=/sim/scan", "camera/image_raw:=/sim/camera/image_raw",
+                      "camera/camera_info:=/sim/camera/camera_info", "/tf:=/tf_sim"],
+                executable=support.node_executable("tag_amcl_sim_node"), log_dir=cls.tmp)
+        except Exception:
+            cls.amcl.stop()
+            if getattr(cls, "tags", None):
+                cls.tags.stop()
+            raise
 
     @classmethod
     def start_tag_localizer(cls):
