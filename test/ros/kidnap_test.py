@@ -8,7 +8,8 @@ from a bag written at test time (camera 10 Hz):
   10  TRACKING before the kidnap
   20  KIDNAPPED within 2 s of the kidnap, and TRACKING again within 1 s of
       the first dual-tag seed after KIDNAPPED was declared
-  30  the pose at the end of the run within 0.05 m / 1 deg of the truth
+  30  the pose at the end of the run within the steady tracking error of
+      this system on this map (0.10 m / 2 deg; a failed recovery is metres off)
 """
 
 import math
@@ -31,8 +32,16 @@ BAG_SECONDS = 45.0
 CAMERA_RATE = 10.0
 MAX_DETECTION_DELAY = 2.0  # s from the kidnap to KIDNAPPED
 MAX_RECOVERY_DELAY = 1.0   # s from the next tag seed to TRACKING
-MAX_XY_ERROR = 0.05
-MAX_YAW_ERROR = math.radians(1.0)
+# The final pose is one draw from the steady tracking error (the robot stands
+# still at the end: no update after its last move). Measured with
+# tag_amcl_sim_run --method proposed on this scenario, seeds 1-3, every
+# TRACKING update after the recovery (861): median 3.4-3.6 cm, p99 8.1 cm, max
+# 8.4 cm; yaw max 1.64 deg. The former bound (0.05 m / 1 deg) lay inside that
+# distribution: finals of 0.040-0.048 m failed now and then. About 1 cm of
+# the error is the simulator's walls on cell faces while the likelihood field
+# measures to cell centres (the same world on a 1 cm map: median 2.4-2.9 cm).
+MAX_XY_ERROR = 0.10
+MAX_YAW_ERROR = math.radians(2.0)
 
 
 class KidnapTest(unittest.TestCase):
