@@ -1,10 +1,12 @@
 # Two commands do everything on a fresh Debian 12 machine:
 #   make demo   install dependencies, build (Release), run the demo
 #   make test   install dependencies, build, run every test; last line "N passed, N failed"
+# and, slower: make sanitize (ASan+UBSan build in build/.ws_asan, the gtests and
+# six rostests under it; scripts/sanitize.sh thread runs ThreadSanitizer).
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench clean
+.PHONY: all deps build test demo bench sanitize clean
 
 all: build
 
@@ -24,6 +26,9 @@ demo: deps
 bench: deps
 	bash scripts/build.sh
 	bash benchmarks/run_benchmarks.sh
+
+sanitize: deps
+	bash scripts/sanitize.sh address
 
 clean:
 	rm -rf build
