@@ -141,6 +141,11 @@ if(rviz_FOUND AND Qt5Widgets_FOUND)
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
   install(FILES rviz_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  # The panel without rviz (test/rviz), for ThreadSanitizer
+  # (scripts/sanitize.sh thread); built only when asked for.
+  add_executable(localization_panel_probe EXCLUDE_FROM_ALL test/rviz/localization_panel_probe.cpp)
+  target_include_directories(localization_panel_probe PRIVATE include ${catkin_INCLUDE_DIRS} ${rviz_INCLUDE_DIRS})
+  target_link_libraries(localization_panel_probe tag_amcl_rviz ${rviz_LIBRARIES} ${catkin_LIBRARIES} Qt5::Widgets)
 else()
   message(STATUS "tag_amcl: rviz or Qt5 Widgets not found, the rviz panel is not built")
 endif()
