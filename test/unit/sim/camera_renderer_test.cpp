@@ -308,7 +308,12 @@ TEST(CameraRendererTest, RenderTimes) {
   std::printf("[ timing   ] 1280x720 mono8 frame with 2 tags: median %.1f ms (goal <= 40 ms)\n", Median(camera_ms));
   std::printf("[ timing   ] 640x480 omnicamera frame: median %.1f ms\n", Median(omni_ms));
   // Only a gross regression fails here (a busy CI machine must not).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // Sanitizer builds (scripts/sanitize.sh) render ~100x slower: the frames are
+  // rendered and checked above, their time is not.
+#else
   EXPECT_LT(Median(camera_ms), 400.0);
+#endif
 }
 
 }  // namespace
