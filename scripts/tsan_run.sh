@@ -17,7 +17,7 @@ BAG="$RESULTS/tsan_factory.bag"; OUT="$RESULTS/tsan_out.bag"
 fail=0
 
 t0=$(date +%s)
-if ! nice -n 10 tag_amcl_sim_bag --scenario "$ROOT/scenarios/factory.yaml" --output "$BAG" \
+if ! nice -n 10 "$WS/devel/lib/tag_amcl/tag_amcl_sim_bag" --scenario "$ROOT/scenarios/factory.yaml" --output "$BAG" \
     --duration "$BAG_SECONDS" --camera-rate 10 > "$RESULTS/sim_bag.log" 2>&1; then
   echo "tsan: tag_amcl_sim_bag failed (see $RESULTS/sim_bag.log)"; exit 1
 fi
