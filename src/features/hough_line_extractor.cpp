@@ -16,7 +16,10 @@
 // x86-64 with GCC: the arithmetic loops below also get an AVX2 version,
 // chosen at load time on a CPU that has it (the build stays baseline
 // x86-64). No FMA: the AVX2 version's results equal the baseline's bit for bit.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under ThreadSanitizer: the clones' ifunc resolver runs during
+// relocation, before the TSan runtime is up, and its instrumented entry
+// crashes every program at load (scripts/sanitize.sh thread).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define TAG_AMCL_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define TAG_AMCL_AVX2_CLONES
