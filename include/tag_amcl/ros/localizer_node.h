@@ -63,10 +63,13 @@ class LocalizerNode {
 
   ros::NodeHandle nh_, private_nh_;
   LocalizerNodeParams params_;
-  std::unique_ptr<Localizer> localizer_;
   std::vector<MeasurementPluginSpec> plugin_specs_;
-  // Declared before anything holding plugin instances, destroyed after them.
+  // Declared before anything holding plugin instances (localizer_ holds them
+  // as reweighters), so destroyed after them: a loader destroyed first cannot
+  // unload the plugin's library and leaks its class_loader (LeakSanitizer,
+  // landmark_plugin.test under scripts/sanitize.sh).
   std::unique_ptr<pluginlib::ClassLoader<MeasurementModel>> plugin_loader_;
+  std::unique_ptr<Localizer> localizer_;
 
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
