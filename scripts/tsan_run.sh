@@ -4,7 +4,7 @@
 # tag_amcl_sim_bag, plays it through test/sanitizers/tsan_bag.launch (own
 # master on a free port) and checks that every program did its work and
 # exited cleanly. Sanitizer reports are counted by sanitize.sh.
-# Usage: scripts/tsan_run.sh WS RESULTS_DIR
+# Usage: scripts/tsan_run.sh WS RESULTS_DIR   (TSAN_BAG=file reuses a bag it wrote)
 {
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 set -o pipefail
@@ -17,7 +17,9 @@ BAG="$RESULTS/tsan_factory.bag"; OUT="$RESULTS/tsan_out.bag"
 fail=0
 
 t0=$(date +%s)
-if ! nice -n 10 "$WS/devel/lib/tag_amcl/tag_amcl_sim_bag" --scenario "$ROOT/scenarios/factory.yaml" --output "$BAG" \
+if [ -n "${TSAN_BAG:-}" ]; then
+  cp "$TSAN_BAG" "$BAG"  # a bag written before (TSAN_BAG=path): skips the 2 min of rendering
+elif ! nice -n 10 "$WS/devel/lib/tag_amcl/tag_amcl_sim_bag" --scenario "$ROOT/scenarios/factory.yaml" --output "$BAG" \
     --duration "$BAG_SECONDS" --camera-rate 10 > "$RESULTS/sim_bag.log" 2>&1; then
   echo "tsan: tag_amcl_sim_bag failed (see $RESULTS/sim_bag.log)"; exit 1
 fi
@@ -25,7 +27,8 @@ echo "tsan: wrote a ${BAG_SECONDS} s factory bag in $(( $(date +%s) - t0 )) s"
 
 PORT=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("",0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI="http://localhost:$PORT" ROS_LOG_DIR="$RESULTS/ros_log"
-probe_seconds=$(/usr/bin/python3 -c "print(int($BAG_SECONDS / $RATE + 4))")
+# The probe ends (its 3 s wait included) before the bag does (8 s delay).
+probe_seconds=$(/usr/bin/python3 -c "print(int($BAG_SECONDS / $RATE))")
 t0=$(date +%s)
 timeout 600 nice -n 10 roslaunch --port "$PORT" "$ROOT/test/sanitizers/tsan_bag.launch" \
   bag:="$BAG" out:="$OUT" rate:="$RATE" probe_seconds:="$probe_seconds" > "$RESULTS/roslaunch.log" 2>&1
