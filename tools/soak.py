@@ -89,25 +89,28 @@ def soak_scenario(hours, directory):
     scenario["sensors"]["camera"]["rate"] = 5.0  # CPU: the detector's cost is not what is soaked
     lap = scenario["robot"]["waypoints"]
     lap_time = float(lap[-1][0]) + 3.0  # back to the lap's start in 3 s
+    # A kidnap every 10 min, each at lap time 21 s (driving from M2 to M3) to
+    # 19 s further along the path (facing M5: factory_kidnap). A jump moves
+    # the path's clock ahead for good, so each one adds 19 s to the offset.
+    kidnaps, events, offset, t = [], [], 0.0, KIDNAP_EVERY
+    while t < hours * 3600.0 - 60.0:
+        path_time = t + offset
+        at_path = math.floor(path_time / lap_time) * lap_time + 21.0
+        if at_path < path_time:
+            at_path += lap_time
+        kidnaps.append(at_path - offset)
+        events.append({"type": "kidnap", "t": at_path - offset, "path_time": at_path + 19.0})
+        offset += 19.0
+        t += KIDNAP_EVERY
     waypoints = []
-    laps = int(math.ceil(hours * 3600.0 / lap_time))
+    laps = int(math.ceil((hours * 3600.0 + offset) / lap_time)) + 1
     for k in range(laps):
-        for t, x, y, yaw in lap:
-            waypoints.append([k * lap_time + float(t), x, y, yaw])
+        for tw, x, y, yaw in lap:
+            waypoints.append([k * lap_time + float(tw), x, y, yaw])
     scenario["robot"]["waypoints"] = waypoints
     scenario["duration"] = hours * 3600.0
     scenario["name"] = "factory_soak"
-    # In lap time 21 s the robot drives from M2 to M3; 19 s ahead it faces M5 (factory_kidnap).
-    kidnaps = []
-    t = KIDNAP_EVERY
-    while t < hours * 3600.0 - 60.0:
-        lap_start = math.floor(t / lap_time) * lap_time
-        at = lap_start + 21.0
-        if at < t:
-            at += lap_time
-        kidnaps.append(at)
-        t += KIDNAP_EVERY
-    scenario["events"] = [{"type": "kidnap", "t": at, "path_time": at + 19.0} for at in kidnaps]
+    scenario["events"] = events
     path = os.path.join(directory, "factory_soak.yaml")
     with open(path, "w") as f:
         yaml.safe_dump(scenario, f)
@@ -130,6 +133,7 @@ class Monitor:
         self.scans = {}  # stamp ns -> had an estimate when it came (a pose was published before)
         self.processed = set()
         self.have_estimate = False
+        self.totals = [0, 0, 0]
         self.nan_poses = 0
         self.poses = 0
         self.states = []  # (ros time, state name, reason)
@@ -178,15 +182,24 @@ class Monitor:
                 del self.truth[:1000]
 
     def time_jumped(self):
+        """A replayed log starts again: its stamps repeat, so the counts so far are set aside."""
         with self.lock:
+            seen, done, dropped = self._counts()
+            self.totals = [a + b for a, b in zip(self.totals, (seen, done, dropped))]
+            self.scans.clear()
+            self.processed.clear()
             self.have_estimate = False
 
+    def _counts(self):
+        seen = len(self.scans)
+        done = sum(1 for k in self.scans if k in self.processed)
+        dropped = sum(1 for k, est in self.scans.items() if est and k not in self.processed)
+        return seen, done, dropped
+
     def counts(self):
+        """Scans seen, processed, and dropped while the node had an estimate, over the whole run."""
         with self.lock:
-            seen = len(self.scans)
-            done = len(self.processed)
-            dropped = sum(1 for k, est in self.scans.items() if est and k not in self.processed)
-            return seen, done, dropped
+            return tuple(a + b for a, b in zip(self.totals, self._counts()))
 
 
 class System:
