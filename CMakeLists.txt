@@ -110,6 +110,15 @@ if(CATKIN_ENABLE_TESTING)
       TAG_AMCL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
 
+  # The fuzz harnesses (test/fuzz, built with clang by tools/fuzz_all.sh)
+  # replay their committed corpora here, without libFuzzer: a few seconds.
+  file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS test/fuzz/fuzz_*.cpp)
+  catkin_add_gtest(fuzz_corpus_test test/fuzz/corpus_replay_test.cpp ${FUZZ_SOURCES})
+  target_include_directories(fuzz_corpus_test PRIVATE test test/fuzz src)
+  target_link_libraries(fuzz_corpus_test tag_amcl_ros)
+  target_compile_definitions(fuzz_corpus_test PRIVATE TAG_AMCL_FUZZ_REPLAY
+    TAG_AMCL_REPO="${PROJECT_SOURCE_DIR}")
+
   file(GLOB ROS_TEST_SOURCES CONFIGURE_DEPENDS test/ros/*_test.cpp)
   foreach(test_source ${ROS_TEST_SOURCES})
     get_filename_component(test_name ${test_source} NAME_WE)

@@ -32,6 +32,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3-matplotlib python3-numpy python3-scipy python3-yaml python3-pytest python3-pil
   time
+  # fuzz harnesses (tools/fuzz_all.sh): clang with libFuzzer, ASan and UBSan
+  clang libfuzzer-14-dev libclang-rt-14-dev
 )
 
 missing=()

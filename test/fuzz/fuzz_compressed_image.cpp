@@ -1,0 +1,44 @@
+// sensor_msgs/CompressedImage as tag_localizer_node's compressedImageReceived
+// takes it: CompressedImageProblem, cv::imdecode to gray, the size check
+// against camera_info, then TagFrameLocalizer::process.
+// Input layout: fuzz_support.h ("compressed").
+#include <opencv2/imgcodecs.hpp>
+#include <sensor_msgs/CompressedImage.h>
+
+#include "fuzz_support.h"
+#include "tag_amcl/ros/message_checks.h"
+
+using namespace tag_amcl;
+
+TAG_AMCL_FUZZ_TARGET(fuzz_compressed_image) {
+  static std::unique_ptr<TagFrameLocalizer> localizer;
+  fuzz::InputReader in(data, size);
+  sensor_msgs::CompressedImage msg;
+  msg.format = in.string();
+  unsigned info_width = in.take<uint32_t>();
+  unsigned info_height = in.take<uint32_t>();
+  msg.data = in.rest();
+
+  if (!CompressedImageProblem(msg).empty()) return 0;
+  cv::Mat gray;
+  try {
+    gray = cv::imdecode(msg.data, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception&) {
+    gray.release();
+  }
+  if (gray.empty()) return 0;
+  if (info_width == 0) info_width = gray.cols;
+  if (info_height == 0) info_height = gray.rows;
+  if (gray.cols != static_cast<int>(info_width) || gray.rows != static_cast<int>(info_height)) return 0;
+  const CameraCalibration calibration = fuzz::SimpleCalibration(gray.cols, gray.rows);
+  if (!ValidateCameraCalibration(calibration).empty()) return 0;
+  if (!localizer) {
+    localizer = std::make_unique<TagFrameLocalizer>(fuzz::FactoryTagMap(), fuzz::TagNodeParams().localizer,
+                                                    calibration);
+  } else if (localizer->calibration().width != gray.cols || localizer->calibration().height != gray.rows) {
+    localizer->setCalibration(calibration);
+  }
+  const TagFrameResult result = localizer->process(gray, fuzz::CameraOpticalInBase());
+  fuzz::Reached(result.tags.empty() ? "processed" : "tags");
+  return 0;
+}
