@@ -203,6 +203,13 @@ bool TagCornerRefiner::refine(const cv::Mat& gray8, const TagPattern& pattern, c
     }
   }
   const double margin = params_.max_corner_shift_px + 2.0;
+  // A degenerate homography (e.g. from a nonsensical camera matrix) puts the
+  // tag at infinity or beyond int range: no neighbourhood to cut out.
+  const double extent = 4.0 * (gray8.cols + gray8.rows);
+  if (!(std::abs(u_min) < extent && std::abs(u_max) < extent && std::abs(v_min) < extent &&
+        std::abs(v_max) < extent)) {
+    return Refuse(why_not, "tag's neighbourhood is not in the image");
+  }
   cv::Rect roi(static_cast<int>(std::floor(u_min - margin)), static_cast<int>(std::floor(v_min - margin)), 0, 0);
   roi.width = static_cast<int>(std::ceil(u_max + margin)) - roi.x + 1;
   roi.height = static_cast<int>(std::ceil(v_max + margin)) - roi.y + 1;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "tag_amcl/camera/lens_distortion.h"
 #include "tag_amcl/sim/tag_family.h"
 #include "tag_amcl/tags/apriltag_detector.h"
 #include "unit/tags/rendered_tag_scene.h"
@@ -179,6 +180,26 @@ TEST_F(RefusalTest, NonFiniteCornerAndWrongImageTypeAreRefused) {
   corners = corners_;
   EXPECT_FALSE(refiner.refine(colour, pattern, nullptr, &corners, &why));
   EXPECT_NE(why.find("8-bit"), std::string::npos) << why;
+}
+
+// Found by fuzz_camera_info (test/fuzz/corpus/fuzz_camera_info/crash-fa3db58d...):
+// a camera_info with fx = 1.9e185 passes validation; its lens put the tag's
+// neighbourhood at infinity and the refiner cast inf to int (UB; a garbage
+// region of interest without UBSan). Now refused, the corners kept.
+TEST_F(RefusalTest, LensWithAbsurdFocalLengthIsRefusedNotCast) {
+  CameraCalibration c;
+  c.width = image_.cols;
+  c.height = image_.rows;
+  c.distortion_model = "plumb_bob";
+  c.D = {0.092, -0.201, 0.0006, 0.0, 0.0};
+  c.K << 1.8696057347150202e+185, 1.8910124250162856e+185, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0;
+  const LensDistortion lens(c);
+  TagCornerRefiner refiner{TagCornerRefinerParams{}};
+  auto corners = corners_;
+  std::string why;
+  EXPECT_FALSE(refiner.refine(image_, TagFamily("tag36h11").pattern(5), &lens, &corners, &why));
+  EXPECT_NE(why.find("neighbourhood is not in the image"), std::string::npos) << why;
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(corners[k], corners_[k]);
 }
 
 TEST(TagCornerRefinerParamsTest, InvalidParametersAreNamed) {
