@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <stdexcept>
 #include <vector>
 
@@ -17,6 +18,120 @@
 #include "tag_amcl/ros/msg_conversion.h"
 
 namespace tag_amcl {
+
+namespace {
+
+// Little-endian uint32 at `in`'s position; false at the end of the file.
+bool ReadU32(std::istream& in, uint32_t* v) {
+  unsigned char b[4];
+  if (!in.read(reinterpret_cast<char*>(b), 4)) return false;
+  *v = b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<uint32_t>(b[3]) << 24);
+  return true;
+}
+
+// Walks the records from `begin` to `end` (header length, header, data
+// length, data): every length must fit in what is left. A chunk's fields
+// (op 0x05) are returned through `chunks` when given; chunks inside chunks
+// are not looked for.
+struct ChunkFields {
+  uint64_t data_begin = 0;
+  uint32_t data_len = 0;
+  std::string compression;
+  uint64_t size = 0;
+  bool has_size = false;
+};
+
+std::string WalkRecords(std::istream& in, uint64_t begin, uint64_t end, const std::string& where,
+                        std::vector<ChunkFields>* chunks) {
+  uint64_t pos = begin;
+  while (pos < end) {
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(pos));
+    uint32_t header_len = 0;
+    if (end - pos < 4 || !ReadU32(in, &header_len)) return "record at byte " + std::to_string(pos) + where + " is cut off";
+    if (header_len > end - pos - 4) {
+      return "record at byte " + std::to_string(pos) + where + " claims a " + std::to_string(header_len) +
+             "-byte header, " + std::to_string(end - pos - 4) + " bytes are left";
+    }
+    std::string header(header_len, '\0');
+    if (header_len > 0 && !in.read(&header[0], header_len)) return "record at byte " + std::to_string(pos) + where + " is cut off";
+    ChunkFields chunk;
+    bool is_chunk = false;
+    for (size_t at = 0; at < header.size();) {
+      if (header.size() - at < 4) return "record at byte " + std::to_string(pos) + where + " has a broken header";
+      const uint32_t field_len = static_cast<unsigned char>(header[at]) | (static_cast<unsigned char>(header[at + 1]) << 8) |
+                                 (static_cast<unsigned char>(header[at + 2]) << 16) |
+                                 (static_cast<uint32_t>(static_cast<unsigned char>(header[at + 3])) << 24);
+      at += 4;
+      if (field_len > header.size() - at) return "record at byte " + std::to_string(pos) + where + " has a broken header";
+      const std::string field = header.substr(at, field_len);
+      at += field_len;
+      const size_t eq = field.find('=');
+      if (eq == std::string::npos) continue;
+      const std::string name = field.substr(0, eq), value = field.substr(eq + 1);
+      if (name == "op" && value.size() == 1 && value[0] == 0x05) is_chunk = true;
+      if (name == "compression") chunk.compression = value;
+      if (name == "size" && value.size() == 4) {
+        chunk.size = static_cast<unsigned char>(value[0]) | (static_cast<unsigned char>(value[1]) << 8) |
+                     (static_cast<unsigned char>(value[2]) << 16) |
+                     (static_cast<uint64_t>(static_cast<unsigned char>(value[3])) << 24);
+        chunk.has_size = true;
+      }
+    }
+    uint32_t data_len = 0;
+    const uint64_t left = end - pos - 4 - header_len;
+    if (left < 4 || !ReadU32(in, &data_len)) return "record at byte " + std::to_string(pos) + where + " is cut off";
+    if (data_len > left - 4) {
+      return "record at byte " + std::to_string(pos) + where + " claims " + std::to_string(data_len) + " bytes of data, " +
+             std::to_string(left - 4) + " are left";
+    }
+    if (is_chunk && chunks) {
+      chunk.data_begin = pos + 8 + header_len;
+      chunk.data_len = data_len;
+      chunks->push_back(chunk);
+    }
+    pos += 8 + static_cast<uint64_t>(header_len) + data_len;
+  }
+  return "";
+}
+
+}  // namespace
+
+// rosbag allocates whatever a record's length fields claim before it reads
+// (a corrupted length of 2 GB is a 2 GB allocation), so the bag's structure is
+// checked first: the top-level records, the records inside uncompressed
+// chunks, and the uncompressed size a compressed chunk claims.
+std::string BagStructureProblem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "cannot be opened";
+  in.seekg(0, std::ios::end);
+  const uint64_t file_size = static_cast<uint64_t>(in.tellg());
+  static const std::string kMagic = "#ROSBAG V2.0\n";
+  std::string magic(kMagic.size(), '\0');
+  in.seekg(0);
+  if (!in.read(&magic[0], static_cast<std::streamsize>(magic.size())) || magic != kMagic) {
+    return "";  // not a 2.0 bag: rosbag says what it is
+  }
+  std::vector<ChunkFields> chunks;
+  std::string problem = WalkRecords(in, kMagic.size(), file_size, "", &chunks);
+  if (!problem.empty()) return problem;
+  for (const ChunkFields& c : chunks) {
+    const std::string where = " (in the chunk at byte " + std::to_string(c.data_begin) + ")";
+    if (!c.has_size) return "chunk at byte " + std::to_string(c.data_begin) + " has no size";
+    if (c.compression == "none") {
+      if (c.size != c.data_len) {
+        return "uncompressed chunk at byte " + std::to_string(c.data_begin) + " claims " + std::to_string(c.size) +
+               " bytes, holds " + std::to_string(c.data_len);
+      }
+      problem = WalkRecords(in, c.data_begin, c.data_begin + c.data_len, where, nullptr);
+      if (!problem.empty()) return problem;
+    } else if (c.size > kMaxBagChunkBytes) {
+      return "chunk at byte " + std::to_string(c.data_begin) + " claims " + std::to_string(c.size) +
+             " bytes uncompressed, more than " + std::to_string(kMaxBagChunkBytes);
+    }
+  }
+  return "";
+}
 
 namespace {
 
@@ -126,6 +241,8 @@ BagRunSummary RunOnOpenBag(rosbag::Bag& bag, const BagRunOptions& options, const
 BagRunSummary RunLocalizerOnBag(const BagRunOptions& options, const LocalizerNodeParams& params,
                                 Localizer* localizer,
                                 const std::function<void(const ScanRecord&)>& on_scan) {
+  const std::string structure = BagStructureProblem(options.bag_path);
+  if (!structure.empty()) throw std::runtime_error("bag " + options.bag_path + " cannot be read: " + structure);
   rosbag::Bag bag;
   try {
     bag.open(options.bag_path, rosbag::bagmode::Read);

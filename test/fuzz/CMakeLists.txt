@@ -79,3 +79,13 @@ find_package(GTest REQUIRED)
 add_executable(fuzz_corpus_test corpus_replay_test.cpp ${HARNESSES})
 target_compile_definitions(fuzz_corpus_test PRIVATE TAG_AMCL_FUZZ_REPLAY)
 target_link_libraries(fuzz_corpus_test fuzz_core GTest::GTest)
+
+# The regression tests of what the fuzzers found, built here too so that they
+# run under the same sanitizers (the catkin build runs them in `make test`).
+foreach(t unit/tags/tag_corner_refiner_test unit/ros/bag_localization_test)
+  get_filename_component(name ${t} NAME)
+  add_executable(asan_${name} EXCLUDE_FROM_ALL ${REPO}/test/${t}.cpp)
+  target_compile_definitions(asan_${name} PRIVATE TAG_AMCL_SOURCE_DIR="${REPO}")
+  target_include_directories(asan_${name} PRIVATE ${REPO}/test ${REPO}/src)
+  target_link_libraries(asan_${name} fuzz_core GTest::GTest)
+endforeach()

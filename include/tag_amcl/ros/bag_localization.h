@@ -3,6 +3,7 @@
 // CPU allows: the same inputs tag_amcl_node sees (scans, tf odom -> base_link,
 // the laser mount from tf) fed to the same core in stamp order.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -41,6 +42,16 @@ struct BagRunSummary {
 // Throws std::runtime_error with one line naming the bag for an unreadable or
 // corrupted bag, a missing topic or one of another type, no scan in the range,
 // only malformed scans, or no odometry at any scan.
+// The largest uncompressed chunk a bag may claim (rosbag writes chunks of
+// 768 KiB plus at most one message).
+constexpr uint64_t kMaxBagChunkBytes = 1ull << 30;
+
+// Why the bag at `path` cannot be read safely ("" when its records fit in
+// the file): rosbag allocates what a record's length fields claim before
+// reading, so a corrupted length would cost gigabytes. Bags of another
+// version than 2.0 are left to rosbag.
+std::string BagStructureProblem(const std::string& path);
+
 BagRunSummary RunLocalizerOnBag(const BagRunOptions& options, const LocalizerNodeParams& params,
                                 Localizer* localizer,
                                 const std::function<void(const ScanRecord&)>& on_scan);
