@@ -104,4 +104,49 @@ std::string CompressedImageProblem(const sensor_msgs::CompressedImage& msg) {
   return "";
 }
 
+bool CompressedImageSize(const sensor_msgs::CompressedImage& msg, unsigned* width, unsigned* height) {
+  const std::vector<uint8_t>& d = msg.data;
+  const auto be16 = [&](size_t at) { return static_cast<unsigned>(d[at] << 8 | d[at + 1]); };
+  if (d.size() >= 24 && d[0] == 0x89 && d[1] == 'P' && d[2] == 'N' && d[3] == 'G' && d[12] == 'I' &&
+      d[13] == 'H' && d[14] == 'D' && d[15] == 'R') {
+    *width = be16(16) << 16 | be16(18);
+    *height = be16(20) << 16 | be16(22);
+    return true;
+  }
+  if (!(d.size() >= 4 && d[0] == 0xFF && d[1] == 0xD8)) return false;
+  // JPEG: the segments before the scan, up to the frame header (SOF0..15
+  // but DHT C4, JPG C8, DAC CC): length, precision, height, width.
+  size_t at = 2;
+  while (at + 4 <= d.size()) {
+    if (d[at] != 0xFF) return false;
+    const uint8_t marker = d[at + 1];
+    if (marker == 0xFF) {  // fill byte
+      ++at;
+      continue;
+    }
+    if (marker == 0xD8 || marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) {  // no length
+      at += 2;
+      continue;
+    }
+    if (marker == 0xD9 || marker == 0xDA) return false;  // end, or the scan before any frame header
+    const size_t length = be16(at + 2);
+    if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+      if (length < 7 || at + 9 > d.size()) return false;
+      *height = be16(at + 5);
+      *width = be16(at + 7);
+      return true;
+    }
+    if (length < 2) return false;
+    at += 2 + length;
+  }
+  return false;
+}
+
+std::string CompressedImageSizeProblem(const sensor_msgs::CompressedImage& msg, unsigned width,
+                                       unsigned height) {
+  unsigned w = 0, h = 0;
+  if (!CompressedImageSize(msg, &w, &h) || (w == width && h == height)) return "";
+  return Format("image is %.0fx%.0f but camera_info says %.0fx", w, h, width) + Format("%.0f (not decoded)", height);
+}
+
 }  // namespace tag_amcl

@@ -131,6 +131,18 @@ void TagLocalizerNode::compressedImageReceived(const sensor_msgs::CompressedImag
     }
     return;
   }
+  // Before decoding: a header declaring another size than the camera's would
+  // be decoded only to be skipped, and may declare gigapixels.
+  if (!camera_info_) {
+    ROS_WARN_THROTTLE(5.0, "tag_localizer: no camera_info on %s yet; image skipped",
+                      camera_info_subscriber_.getTopic().c_str());
+    return;
+  }
+  const std::string size_problem = CompressedImageSizeProblem(*msg, camera_info_->width, camera_info_->height);
+  if (!size_problem.empty()) {
+    ROS_WARN_THROTTLE(5.0, "tag_localizer: compressed image skipped: %s", size_problem.c_str());
+    return;
+  }
   cv::Mat gray;
   try {
     gray = cv::imdecode(msg->data, cv::IMREAD_GRAYSCALE);

@@ -117,7 +117,7 @@ class InputWriter {
 //                    9 double K; 9 double R; 12 double P; uint8 frame (0 none, else the seed frame)
 //   image:           uint32 width, height, step; uint8 is_bigendian; string encoding;
 //                    uint32 camera_info width, height (0: the image's); the rest: data
-//   compressed:      string format; uint32 camera_info width, height (0: the decoded size);
+//   compressed:      string format; uint32 camera_info width, height (0 or over 1920x1080: 640x360);
 //                    the rest: data
 // Files (map YAML + image) are the YAML text, "\n#FUZZ-SPLIT#\n", the image bytes.
 

@@ -90,11 +90,11 @@ std::string ImageSeed(const cv::Mat& bgr_or_gray, const std::string& encoding) {
   return w.data();
 }
 
-std::string CompressedSeed(const std::string& format, const std::string& bytes) {
+std::string CompressedSeed(const std::string& format, const std::string& bytes, const cv::Mat& image) {
   InputWriter w;
   w.string(format);
-  w.put<uint32_t>(0);
-  w.put<uint32_t>(0);
+  w.put<uint32_t>(image.cols);
+  w.put<uint32_t>(image.rows);
   w.bytes(bytes.data(), bytes.size());
   return w.data();
 }
@@ -216,8 +216,8 @@ int main(int argc, char** argv) {
     cv::Mat mono16;
     small.convertTo(mono16, CV_16U, 256.0);
     Put("fuzz_image", "mono16_160x90", ImageSeed(mono16, "mono16"));
-    Put("fuzz_compressed_image", "jpeg_320x240", CompressedSeed("mono8; jpeg compressed ", Encode(tags, ".jpg")));
-    Put("fuzz_compressed_image", "png_160x90", CompressedSeed("bgr8; png compressed bgr8", Encode(bgr, ".png")));
+    Put("fuzz_compressed_image", "jpeg_320x240", CompressedSeed("mono8; jpeg compressed ", Encode(tags, ".jpg"), tags));
+    Put("fuzz_compressed_image", "png_160x90", CompressedSeed("bgr8; png compressed bgr8", Encode(bgr, ".png"), bgr));
   }
   for (const char* compression : {"none", "lz4", "bz2"}) {
     Simulator simulator(scenario);

@@ -54,4 +54,15 @@ std::string ImageProblem(const sensor_msgs::Image& msg);
 // remainder).
 std::string CompressedImageProblem(const sensor_msgs::CompressedImage& msg);
 
+// Width and height a compressed image's header declares (PNG's IHDR, the
+// JPEG frame header); false when the header does not say.
+bool CompressedImageSize(const sensor_msgs::CompressedImage& msg, unsigned* width, unsigned* height);
+
+// A compressed image whose header declares another size than camera_info's
+// ("" when it matches or the header does not say). Checked before decoding:
+// an 18 KB JPEG may declare 16000x16000 pixels, which cv::imdecode allocates
+// (256 MB) and fills for seconds before the size could be compared.
+std::string CompressedImageSizeProblem(const sensor_msgs::CompressedImage& msg, unsigned width,
+                                       unsigned height);
+
 }  // namespace tag_amcl

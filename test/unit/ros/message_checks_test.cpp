@@ -183,6 +183,40 @@ TEST(CompressedImageProblem, JpegAndPngOnly) {
   EXPECT_NE(CompressedImageProblem(other).find("neither JPEG nor PNG (format 'foo')"), std::string::npos);
 }
 
+TEST(CompressedImageSize, ReadFromTheHeaderOfJpegAndPng) {
+  for (const char* ext : {".jpg", ".png"}) {
+    sensor_msgs::CompressedImage m;
+    cv::imencode(ext, cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 20, 200)), m.data);
+    unsigned w = 0, h = 0;
+    ASSERT_TRUE(CompressedImageSize(m, &w, &h)) << ext;
+    EXPECT_EQ(w, 64u) << ext;
+    EXPECT_EQ(h, 48u) << ext;
+    EXPECT_EQ(CompressedImageSizeProblem(m, 64, 48), "") << ext;
+    EXPECT_EQ(CompressedImageSizeProblem(m, 640, 480), "image is 64x48 but camera_info says 640x480 (not decoded)");
+  }
+  sensor_msgs::CompressedImage junk;
+  junk.data = {0xFF, 0xD8, 0xFF, 0xE0, 0x00, 0x01, 0xFF, 0xD9};  // a segment length < 2
+  unsigned w = 0, h = 0;
+  EXPECT_FALSE(CompressedImageSize(junk, &w, &h));
+  EXPECT_EQ(CompressedImageSizeProblem(junk, 640, 480), "");  // left to the decoder
+}
+
+// Found by fuzzing: an 18 KB JPEG (a 320x240 frame) whose frame header says
+// 16000x16000 passed CompressedImageProblem; tag_localizer_node decoded it
+// (256 MB, 4 s under ASan) before its size was compared with camera_info.
+// Its size is now read from the header and compared first.
+TEST(CompressedImageSize, AJpegDeclaringGigapixelsIsRefusedBeforeDecoding) {
+  sensor_msgs::CompressedImage m;
+  m.format = "jpeg";
+  cv::imencode(".jpg", cv::Mat(240, 320, CV_8UC1, cv::Scalar(90)), m.data);
+  size_t sof = 2;
+  while (!(m.data[sof] == 0xFF && m.data[sof + 1] == 0xC0)) ++sof;
+  m.data[sof + 5] = m.data[sof + 7] = 16000 >> 8;
+  m.data[sof + 6] = m.data[sof + 8] = 16000 & 0xFF;
+  EXPECT_EQ(CompressedImageProblem(m), "");
+  EXPECT_EQ(CompressedImageSizeProblem(m, 640, 360), "image is 16000x16000 but camera_info says 640x360 (not decoded)");
+}
+
 }  // namespace
 }  // namespace tag_amcl
 
