@@ -343,8 +343,11 @@ class BadInputTest(unittest.TestCase):
         before = self.sim.now().to_sec()
         type(self).jump_from = before
         type(self).diagnostics_before_jump = self.diagnostics.count()
-        self.sim.restart()  # time and robot back to the start, like a looping bag
+        # Time and robot back to the start, like a looping bag; the new timeline's
+        # data only once the node has seen its clock go back (see SimRobot.restart).
+        self.sim.restart(hold_data=True)
         warning = self.expect_warning(r"time jumped backwards", start_log, timeout=10.0)
+        self.sim.set(hold_data=False)
         reset_index = self.rosout.messages.index(warning)
         # Re-initialization shows on ~status: a state published after the jump,
         # stamped in the new time, from initial_pose's default covariance (sigma

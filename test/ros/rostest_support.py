@@ -349,6 +349,7 @@ class SimRobot:
         self.scan_filter = None
         self.scan_empty = False
         self.scan_mutator = None
+        self.hold_data = False
         self.tf_after_scan = False  # publish each step's odometry right after its scan
         self.scan_stamps = []  # every scan published, in order
         self.time = self.START_TIME
@@ -411,12 +412,16 @@ class SimRobot:
                     raise AttributeError(key)
                 setattr(self, key, value)
 
-    def restart(self, time_sec=None):
-        """Time (default: the start) and the robot back to the start, as a bag loop does."""
+    def restart(self, time_sec=None, hold_data=False):
+        """Time (default: the start) and the robot back to the start, as a bag loop does.
+        hold_data: only /clock goes on until set(hold_data=False): /tf and /clock are two
+        topics, and a node may get the new timeline's tf before its clock has gone back
+        (tf2 then drops it as TF_OLD_DATA); a test waits for the node to see the jump first."""
         with self.lock:
             self.time = self.START_TIME if time_sec is None else time_sec
             self.tau = 0.0
             self.step_count = 0
+            self.hold_data = hold_data
 
     def wait_sim(self, seconds, timeout=None):
         """Waits until `seconds` of simulated time passed (bounded by wall time)."""
@@ -452,6 +457,8 @@ class SimRobot:
         stamp = rospy.Time.from_sec(self.time)
         if self.publish_clock:
             self.clock_pub.publish(Clock(clock=stamp))
+        if self.hold_data:
+            return
         pose = self.pose_at_tau(self.tau)
         odom = self.odom_of(pose)
         key = stamp_key(stamp)
