@@ -48,8 +48,8 @@ double LikelihoodField::distanceAt(double wx, double wy) const {
   const Pose2 grid_from_map = origin_.inverse();
   double gx, gy;
   grid_from_map.transformPoint(wx, wy, &gx, &gy);
-  const int i = static_cast<int>(std::floor(gx / resolution_));
-  const int j = static_cast<int>(std::floor(gy / resolution_));
+  const int i = CellIndexOf(gx / resolution_);
+  const int j = CellIndexOf(gy / resolution_);
   if (i < 0 || j < 0 || i >= width_ || j >= height_) return max_distance_;
   return distance(i, j);
 }

@@ -31,8 +31,8 @@ void OccupancyMap::worldToCell(double wx, double wy, int* i, int* j) const {
   const double dx = wx - origin_.x, dy = wy - origin_.y;
   const double lx = cos_origin_ * dx + sin_origin_ * dy;
   const double ly = -sin_origin_ * dx + cos_origin_ * dy;
-  *i = static_cast<int>(std::floor(lx / resolution_));
-  *j = static_cast<int>(std::floor(ly / resolution_));
+  *i = CellIndexOf(lx / resolution_);
+  *j = CellIndexOf(ly / resolution_);
 }
 
 void OccupancyMap::cellCenter(int i, int j, double* wx, double* wy) const {

@@ -3,6 +3,7 @@
 // cell (0, 0) is the lower-left cell, its lower-left corner sits at `origin`
 // (x, y, yaw) in the map frame; rows grow along the origin's +y.
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -10,6 +11,14 @@
 
 namespace tag_amcl {
 
+
+// floor(cells) as a cell index; a value beyond +-1e9 cells (a point far off
+// any map, inf) or NaN gives -1e9, out of every map (casting such a double
+// to int is undefined).
+inline int CellIndexOf(double cells) {
+  const double f = std::floor(cells);
+  return f >= -1e9 && f <= 1e9 ? static_cast<int>(f) : -1000000000;
+}
 
 class OccupancyMap {
  public:

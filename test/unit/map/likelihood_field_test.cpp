@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -21,6 +22,27 @@ OccupancyMap MapWithOccupied(int width, int height, double res,
   std::vector<int8_t> cells(static_cast<size_t>(width) * height, 0);
   for (const auto& [i, j] : occupied) cells[static_cast<size_t>(j) * width + i] = 100;
   return OccupancyMap(width, height, res, origin, std::move(cells));
+}
+
+// Found by fuzz_laser_scan (test/fuzz/corpus/fuzz_laser_scan/crash-a54c0fcd):
+// a one-beam scan with range_max 1.8e25 m and a range of 5e21 m is consistent, so its
+// endpoint reached the kidnap monitor's distanceAt, which cast 5e21 cells to
+// int (UB). Points far off the map, inf and NaN now read as max_distance.
+TEST(LikelihoodField, PointsFarOffTheMapReadAsMaxDistance) {
+  const OccupancyMap map = UniformMap(10, 10, 0.1, 0);
+  const LikelihoodField field(map, 2.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double far : {5.15e21, -5.15e21, 1e300, inf, -inf, std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_DOUBLE_EQ(field.distanceAt(far, 0.5), 2.0) << far;
+    EXPECT_DOUBLE_EQ(field.distanceAt(0.5, far), 2.0) << far;
+    int i = 0, j = 0;
+    map.worldToCell(far, far, &i, &j);
+    EXPECT_FALSE(map.inBounds(i, j)) << far;
+  }
+  int i = 0, j = 0;
+  map.worldToCell(0.55, 0.25, &i, &j);
+  EXPECT_EQ(i, 5);
+  EXPECT_EQ(j, 2);
 }
 
 TEST(LikelihoodField, RejectsBadMaxDistance) {
