@@ -135,6 +135,64 @@ std::string BagStructureProblem(const std::string& path) {
 
 namespace {
 
+// Walks a serialized message's fields without allocating: ROS's
+// deserializer resizes every list to the length the bytes claim before
+// reading it (a corrupted length of 2^32 is hundreds of GB).
+class FieldWalker {
+ public:
+  FieldWalker(const uint8_t* data, size_t size) : p_(data), left_(size) {}
+  bool skip(uint64_t n) {
+    if (!ok_ || n > left_) return ok_ = false;
+    p_ += n;
+    left_ -= n;
+    return true;
+  }
+  uint32_t u32() {
+    if (!ok_ || left_ < 4) {
+      ok_ = false;
+      return 0;
+    }
+    const uint32_t v = p_[0] | (p_[1] << 8) | (p_[2] << 16) | (static_cast<uint32_t>(p_[3]) << 24);
+    skip(4);
+    return v;
+  }
+  bool string() { return skip(u32()); }
+  bool header() { return skip(12) && string(); }  // seq, stamp, frame_id
+  bool ok() const { return ok_; }
+
+ private:
+  const uint8_t* p_;
+  size_t left_;
+  bool ok_ = true;
+};
+
+// Whether the message's lists fit in its bytes (tf2_msgs/TFMessage and
+// sensor_msgs/LaserScan, the two types read here).
+bool ListsFit(const rosbag::MessageInstance& m) {
+  std::vector<uint8_t> bytes(m.size());
+  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  m.write(out);
+  FieldWalker w(bytes.data(), bytes.size());
+  if (m.getDataType() == ros::message_traits::datatype<tf2_msgs::TFMessage>()) {
+    const uint32_t n = w.u32();
+    for (uint32_t k = 0; k < n && w.ok(); ++k) w.header() && w.string() && w.skip(7 * 8);
+  } else if (m.getDataType() == ros::message_traits::datatype<sensor_msgs::LaserScan>()) {
+    w.header() && w.skip(7 * 4) && w.skip(4ull * w.u32()) && w.skip(4ull * w.u32());
+  }
+  return w.ok();
+}
+
+// m.instantiate<M>(), after checking that its lists fit.
+template <typename M>
+boost::shared_ptr<M> Instantiate(const rosbag::MessageInstance& m, const std::string& bag_path) {
+  if (m.getDataType() == ros::message_traits::datatype<M>() && !ListsFit(m)) {
+    throw std::runtime_error("bag " + bag_path + " cannot be read: the " + m.getDataType() + " on " +
+                             m.getTopic() + " at " + std::to_string(m.getTime().toSec()) +
+                             " s is corrupted (a list longer than the message)");
+  }
+  return m.instantiate<M>();
+}
+
 BagRunSummary RunOnOpenBag(rosbag::Bag& bag, const BagRunOptions& options, const LocalizerNodeParams& params,
                            Localizer* localizer, const std::function<void(const ScanRecord&)>& on_scan) {
   // All transforms first: a scan's odometry is interpolated between the tf
@@ -144,7 +202,7 @@ BagRunSummary RunOnOpenBag(rosbag::Bag& bag, const BagRunOptions& options, const
   const double span = tf_view.size() ? tf_view.getEndTime().toSec() - tf_view.getBeginTime().toSec() : 0.0;
   tf2::BufferCore tf_buffer(ros::Duration(std::min(span + 60.0, 1e9)));
   for (const rosbag::MessageInstance& m : tf_view) {
-    const tf2_msgs::TFMessage::ConstPtr tf = m.instantiate<tf2_msgs::TFMessage>();
+    const tf2_msgs::TFMessage::ConstPtr tf = Instantiate<tf2_msgs::TFMessage>(m, options.bag_path);
     if (!tf) continue;
     const bool is_static = m.getTopic() == "/tf_static";
     for (const auto& t : tf->transforms) tf_buffer.setTransform(t, "bag", is_static);
@@ -160,7 +218,7 @@ BagRunSummary RunOnOpenBag(rosbag::Bag& bag, const BagRunOptions& options, const
   std::string other_type;
   geometry_msgs::Transform mount;
   for (const rosbag::MessageInstance& m : scan_view) {
-    const sensor_msgs::LaserScan::ConstPtr msg = m.instantiate<sensor_msgs::LaserScan>();
+    const sensor_msgs::LaserScan::ConstPtr msg = Instantiate<sensor_msgs::LaserScan>(m, options.bag_path);
     if (!msg) {
       other_type = m.getDataType();
       continue;

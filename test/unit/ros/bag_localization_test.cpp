@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/LaserScan.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <fstream>
 #include <iterator>
@@ -107,6 +108,55 @@ TEST(BagStructureTest, TheFuzzersOutOfMemoryBagIsRefused) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("oom-8782e0d9 cannot be read: record at byte"), std::string::npos) << e.what();
   }
+}
+
+// The next one fuzz_bag found (test/fuzz/corpus/fuzz_bag/oom-2f0d4917): the
+// records fit, but a tf message's list of transforms claims more entries than
+// the message holds; ROS's deserializer resized the list first (583 GB).
+// Now the lists of every /tf and scan message are checked before it is read.
+std::string RunOn(const std::string& path) {
+  LocalizerNodeParams params;
+  auto map = std::make_shared<const OccupancyMap>(testing::BoxMap(20, 20, 0.1));
+  Localizer localizer(params.localizer, map);
+  BagRunOptions options;
+  options.bag_path = path;
+  try {
+    RunLocalizerOnBag(options, params, &localizer, [](const ScanRecord&) {});
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BagMessagesTest, ATfListLongerThanItsMessageIsRefused) {
+  testing::TempDir dir;
+  {
+    rosbag::Bag bag(dir.file("a.bag"), rosbag::bagmode::Write);
+    tf2_msgs::TFMessage tf;
+    tf.transforms.resize(1);
+    tf.transforms[0].header.stamp = ros::Time(100);
+    tf.transforms[0].header.frame_id = "odom";
+    tf.transforms[0].child_frame_id = "base_link_marker";
+    tf.transforms[0].transform.rotation.w = 1.0;
+    bag.write("/tf", ros::Time(100), tf);
+    bag.close();
+  }
+  std::string bytes = Slurp(dir.file("a.bag"));
+  const size_t child = bytes.rfind("base_link_marker");
+  ASSERT_NE(child, std::string::npos);
+  // count, seq, stamp (8), "odom" with its length, the child's length
+  Poke(&bytes, child - 4 - 8 - 8 - 4 - 4, 0x7fffffffu);
+  Spit(dir.file("b.bag"), bytes);
+  EXPECT_EQ(BagStructureProblem(dir.file("b.bag")), "");  // the records themselves fit
+  EXPECT_NE(RunOn(dir.file("b.bag")).find("tf2_msgs/TFMessage on /tf at 100.000000 s is corrupted (a list longer than "
+                                          "the message)"),
+            std::string::npos)
+      << RunOn(dir.file("b.bag"));
+}
+
+TEST(BagMessagesTest, TheFuzzersSecondOutOfMemoryBagIsRefused) {
+  const std::string what = RunOn(std::string(TAG_AMCL_SOURCE_DIR) + "/test/fuzz/corpus/fuzz_bag/oom-2f0d4917");
+  EXPECT_NE(what.find("cannot be read"), std::string::npos) << what;
 }
 
 }  // namespace
