@@ -49,9 +49,11 @@ inline void ForEachEndpointCode(const GridView& grid, const SelectedBeams& beams
     const float gy = py + s * ex[b] + c * ey[b];
     // Comparisons on floats keep negative coordinates (which truncate to 0)
     // outside the grid without a floor() call.
+    // Cast only inside: a float beyond int range (an endpoint 10^16 m away)
+    // cast to int is undefined.
     const bool inside = gx >= 0.0f && gy >= 0.0f && gx < w && gy < h;
-    const int i = static_cast<int>(gx), j = static_cast<int>(gy);
-    const uint16_t code = inside ? grid.codes[j * grid.width + i] : grid.outside_code;
+    const uint16_t code =
+        inside ? grid.codes[static_cast<int>(gy) * grid.width + static_cast<int>(gx)] : grid.outside_code;
     visit(b, code);
   }
 }

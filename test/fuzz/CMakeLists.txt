@@ -83,7 +83,7 @@ target_link_libraries(fuzz_corpus_test fuzz_core GTest::GTest)
 # The regression tests of what the fuzzers found, built here too so that they
 # run under the same sanitizers (the catkin build runs them in `make test`).
 foreach(t unit/tags/tag_corner_refiner_test unit/ros/bag_localization_test unit/ros/message_checks_test
-  unit/map/likelihood_field_test)
+  unit/map/likelihood_field_test unit/filter/beam_endpoint_codes_test)
   get_filename_component(name ${t} NAME)
   add_executable(asan_${name} EXCLUDE_FROM_ALL ${REPO}/test/${t}.cpp)
   target_compile_definitions(asan_${name} PRIVATE TAG_AMCL_SOURCE_DIR="${REPO}")

@@ -77,6 +77,21 @@ TEST(ForEachEndpointCode, SlightlyNegativeGridCoordinatesAreOutside) {
   EXPECT_EQ(seen[3], field.maxCode());
 }
 
+// Found by fuzz_laser_scan (test/fuzz/corpus/fuzz_laser_scan/crash-bfb47f3e): a
+// scan with a huge range_max scores an endpoint 5e17 cells away, which was
+// cast to int before the inside test (UB). Now it is only compared.
+TEST(ForEachEndpointCode, EndpointsFarBeyondIntRangeAreOutside) {
+  const OccupancyMap map(10, 10, 0.1, Pose2(), std::vector<int8_t>(100, 0));
+  const LikelihoodField field(map, 2.0);
+  const internal::GridView grid(field);
+  const SelectedBeams beams = MakeBeams({{2.6e16, 0.0}, {2.6e16, 3.0}}, 1e25);
+  std::vector<uint16_t> seen;
+  internal::ForEachEndpointCode(grid, beams, Pose2(0.5, 0.5, 0), [&seen](int, uint16_t code) { seen.push_back(code); });
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0], field.maxCode());
+  EXPECT_EQ(seen[1], field.maxCode());
+}
+
 TEST(ForEachEndpointCode, VisitsBeamsInOrder) {
   const OccupancyMap map(4, 1, 1.0, Pose2(), {100, 0, 0, 0});
   const LikelihoodField field(map, 10.0);
