@@ -4,7 +4,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench clean
+.PHONY: all deps build test demo bench fuzz fuzz-replay clean
 
 all: build
 
@@ -24,6 +24,13 @@ demo: deps
 bench: deps
 	bash scripts/build.sh
 	bash benchmarks/run_benchmarks.sh
+
+# libFuzzer harnesses (clang, ASan + UBSan, build/fuzz): FUZZ_SECONDS per harness.
+fuzz: deps
+	bash tools/fuzz_all.sh $${FUZZ_SECONDS:-600}
+
+fuzz-replay: deps
+	bash tools/fuzz_all.sh --replay
 
 clean:
 	rm -rf build
