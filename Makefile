@@ -6,7 +6,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench sanitize clean
+.PHONY: all deps build test demo bench sanitize fuzz fuzz-replay clean
 
 all: build
 
@@ -29,6 +29,13 @@ bench: deps
 
 sanitize: deps
 	bash scripts/sanitize.sh address
+
+# libFuzzer harnesses (clang, ASan + UBSan, build/fuzz): FUZZ_SECONDS per harness.
+fuzz: deps
+	bash tools/fuzz_all.sh $${FUZZ_SECONDS:-600}
+
+fuzz-replay: deps
+	bash tools/fuzz_all.sh --replay
 
 clean:
 	rm -rf build
