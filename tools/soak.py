@@ -240,6 +240,20 @@ class System:
                     os.killpg(p.pid, signal.SIGKILL)
 
 
+def wait_subscribed(node, topics, timeout=60.0):
+    """Until `node` subscribes to every topic (a bag played earlier loses its /tf_static)."""
+    import rosgraph
+    master = rosgraph.Master("/soak_monitor")
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        _, subscribers, _ = master.getSystemState()
+        have = {t for t, nodes in subscribers if node in nodes}
+        if all(t in have for t in topics):
+            return
+        time.sleep(0.2)
+    sys.exit(f"soak: {node} did not subscribe to {topics} within {timeout:.0f} s")
+
+
 def sample_loop(system, monitor, nodes, samples, stop, period=1.0):
     import rospy
     while not stop.is_set():
@@ -326,7 +340,8 @@ def run_sim(args):
         system.node("tag_localizer", "tag_localizer_node", tags, ["image:=camera/image_raw"])
         rospy.init_node("soak_monitor", disable_signals=True)
         monitor = Monitor(amcl.get("transform_tolerance", 0.1), truth=True)
-        time.sleep(2.0)  # the nodes subscribe before the first scan (no condition to wait on across processes)
+        wait_subscribed("/tag_amcl", ["/scan", "/tf", "/tf_static"])
+        wait_subscribed("/tag_localizer", ["/camera/image_raw"])
         system.node("tag_amcl_sim", "tag_amcl_sim_node",
                     {"scenario": scenario, "rate_factor": args.rate, "omnicam": False, "stop_at_end": True})
         nodes = ["tag_amcl", "tag_localizer", "tag_amcl_sim"]
@@ -369,14 +384,17 @@ def run_intel(args):
         system.node("tag_amcl", "tag_amcl_node", params)
         rospy.init_node("soak_monitor", disable_signals=True)
         monitor = Monitor(params.get("transform_tolerance", 0.1), truth=False)
-        time.sleep(2.0)  # the node subscribes before the bag starts
+        wait_subscribed("/tag_amcl", ["/scan", "/tf", "/tf_static"])
         nodes = ["tag_amcl"]
         samples, stop = [], threading.Event()
         sampler = threading.Thread(target=sample_loop, args=(system, monitor, nodes, samples, stop), daemon=True)
         sampler.start()
         for loop in range(args.loops):
             monitor.time_jumped()
-            play = system.start(f"rosbag_play_{loop}", ["rosbag", "play", "--clock", "-q", "-r", str(args.rate), bag])
+            # -d: after advertising, time for the node to connect before the first
+            # message (the bag's /tf_static is sent once, not latched).
+            play = system.start(f"rosbag_play_{loop}", ["rosbag", "play", "--clock", "-q", "-d", "2", "-r",
+                                                        str(args.rate), bag])
             play.wait()
             print(f"soak intel: loop {loop + 1} of {args.loops} played; {monitor.counts()}", flush=True)
             time.sleep(1.0)  # the last scans' updates (not a synchronisation the test depends on)
