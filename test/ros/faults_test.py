@@ -26,7 +26,6 @@ system does, not only that it survives:
 
 import collections
 import copy
-import math
 import os
 import shutil
 import tempfile
@@ -141,14 +140,6 @@ class Relay:
         return stale.header.stamp
 
 
-def rss_kib(pid):
-    with open("/proc/%d/status" % pid) as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1])
-    return None
-
-
 class FaultsTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -217,11 +208,7 @@ class FaultsTest(unittest.TestCase):
 
     def pose_error(self, msg):
         truth = self.truth_at(msg.header.stamp)
-        if truth is None:
-            return None
-        p = msg.pose.pose
-        return (math.hypot(p.position.x - truth[0], p.position.y - truth[1]),
-                abs(support.angle_diff(support.yaw_of(p.orientation), truth[2])))
+        return None if truth is None else support.pose_error(msg, truth)
 
     def good(self, msg):
         e = self.pose_error(msg)
@@ -318,7 +305,7 @@ class FaultsTest(unittest.TestCase):
         self.assert_tracking_since(start_pose, start_status, "odometry 0.5 s late")
 
     def test_60_burst_of_stale_scans(self):
-        rss_before = rss_kib(self.amcl.pid)
+        rss_before = support.rss_kib(self.amcl.pid)
         start_log = self.rosout.count()
         stale_stamp = self.relay.burst_of_stale_scans(1000, age=10.0)
         first = len(self.relay.scan_stamps)
@@ -330,7 +317,7 @@ class FaultsTest(unittest.TestCase):
         support.wait_until(lambda: len(self.processed(after[-1:], self.tolerance)) == 1, 5.0)
         missing = sorted(set(after) - set(self.processed(after, self.tolerance)))
         self.assertEqual(missing, [], "scans after the burst not processed")
-        rss_after = rss_kib(self.amcl.pid)
+        rss_after = support.rss_kib(self.amcl.pid)
         print("tag_amcl RSS before / after the burst: %d / %d KiB" % (rss_before, rss_after))
         self.assertLess(rss_after - rss_before, 4096, "memory grew by the burst")
 

@@ -672,6 +672,18 @@ def truth_at(truth_log, stamp):
     return None
 
 
+def rss_kib(pid):
+    """Resident memory of a process (VmRSS, KiB), or None once it is gone."""
+    try:
+        with open("/proc/%d/status" % pid) as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return None
+
+
 def pose_error(pose_msg, truth):
     """(translation m, |yaw| rad) of a PoseWithCovarianceStamped against (x, y, yaw)."""
     p = pose_msg.pose.pose

@@ -35,14 +35,6 @@ SECONDS = 10.0
 TRANSPORT = 0.02  # s: two local hops of a 2 MB message
 
 
-def rss_kib(pid):
-    with open("/proc/%d/status" % pid) as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1])
-    return None
-
-
 def node_pid(name):
     import rosgraph
     import xmlrpc.client
@@ -95,12 +87,12 @@ class TagLocalizerOverloadTest(unittest.TestCase):
             image_pub.publish(image)
             sent += 1
             if rss_early is None and time.monotonic() - start > 1.0:
-                rss_early = rss_kib(pid)
+                rss_early = support.rss_kib(pid)
             # The camera's frame period (a rate, not a synchronisation).
             time.sleep(max(0.0, start + sent / RATE - time.monotonic()))
         rate = sent / (time.monotonic() - start)
         support.wait_until(lambda: len(detections) > 0 and detections[-1][0] >= stamp.to_sec() - 1.0, 10.0)
-        rss_late = rss_kib(pid)
+        rss_late = support.rss_kib(pid)
         with lock:
             got = list(detections)
         self.assertGreater(len(got), 10, "too few frames processed")
