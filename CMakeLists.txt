@@ -100,6 +100,10 @@ install(DIRECTORY launch config maps scenarios DESTINATION ${CATKIN_PACKAGE_SHAR
 # every test/ros/*.test is a rostest.
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # The tests find ../shared beside the repository itself, not beside the
+  # workspace's folder of links to it (scripts/build.sh).
+  get_filename_component(TAG_AMCL_REPOSITORY_DIR "${PROJECT_SOURCE_DIR}/package.xml" REALPATH)
+  get_filename_component(TAG_AMCL_REPOSITORY_DIR "${TAG_AMCL_REPOSITORY_DIR}" DIRECTORY)
   file(GLOB_RECURSE UNIT_TESTS CONFIGURE_DEPENDS test/unit/*_test.cpp)
   foreach(test_source ${UNIT_TESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
@@ -107,7 +111,7 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(${test_name} PRIVATE test src)
     target_link_libraries(${test_name} tag_amcl_ros)
     target_compile_definitions(${test_name} PRIVATE
-      TAG_AMCL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      TAG_AMCL_SOURCE_DIR="${TAG_AMCL_REPOSITORY_DIR}")
   endforeach()
 
   # The fuzz harnesses (test/fuzz, built with clang by tools/fuzz_all.sh)

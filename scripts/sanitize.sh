@@ -47,8 +47,7 @@ START=$(date +%s)
 
 # --- build ---------------------------------------------------------------------
 if [ "${SANITIZE_SKIP_BUILD:-0}" != 1 ]; then
-  mkdir -p "$WS/src"
-  if [ ! -e "$WS/src/tag_amcl" ]; then ln -s "$ROOT" "$WS/src/tag_amcl"; fi
+  "$ROOT/scripts/link_package.sh" "$WS"
   ( cd "$WS" && nice -n 10 catkin_make -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON \
       "-DCMAKE_C_FLAGS=$SAN_FLAGS" "-DCMAKE_CXX_FLAGS=$SAN_FLAGS" \

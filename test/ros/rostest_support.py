@@ -78,8 +78,10 @@ except ImportError:
 # --- paths ---------------------------------------------------------------------
 
 def package_source_dir():
-    """The package's real source directory (the workspace links to it)."""
-    return os.path.realpath(rospkg.RosPack().get_path(PACKAGE))
+    """The package's real source directory: the workspace's package folder
+    holds links to the repository's entries (scripts/build.sh)."""
+    package_xml = os.path.join(rospkg.RosPack().get_path(PACKAGE), "package.xml")
+    return os.path.dirname(os.path.realpath(package_xml))
 
 
 def shared_data_dir():
