@@ -242,9 +242,7 @@ int main(int argc, char** argv) {
       throw std::runtime_error("invalid parameters: " + all);
     }
     for (const auto& key : reader.unusedKeys()) {
-      if (key != "gui_publish_rate" && key != "save_pose_rate") {
-        std::cerr << "tag_amcl_offline: warning: parameter '" << key << "' is not used\n";
-      }
+      std::cerr << "tag_amcl_offline: warning: parameter '" << key << "' is not used\n";
     }
     if (params.map_file.empty()) throw std::runtime_error("no map: give --map or map_file");
     if (!params.has_initial_pose) {

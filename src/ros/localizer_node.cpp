@@ -21,8 +21,13 @@ constexpr double kSeedMotionWindow = 0.04;
 
 // amcl parameters that are accepted for drop-in compatibility but have no
 // effect here (no need to warn about them).
-const char* const kAcceptedAmclKeys[] = {"save_pose_rate", "restore_defaults", "bag_scan_period",
-                                         "laser_model_type", "use_map_topic"};
+const char* const kAcceptedAmclKeys[] = {"restore_defaults", "bag_scan_period"};
+
+// A restarted node carries its saved pose forward by the odometry only if
+// the odometry moved plausibly meanwhile (else it restarted too): at most
+// this speed (m/s) over the time since the save, plus the slack (m).
+constexpr double kMaxResumeSpeed = 3.0;
+constexpr double kResumeSlack = 0.5;
 
 std::string StripSlash(const std::string& frame) {
   return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame;
@@ -104,10 +109,16 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     ROS_INFO("tag_amcl: loaded map %s (%dx%d cells, %.3f m/cell)", params_.map_file.c_str(),
              map->width(), map->height(), map->resolution());
     installMap(map);
-  } else {
+  } else if (params_.use_map_topic) {
     map_subscriber_ = nh_.subscribe(kMapTopic, 1, &LocalizerNode::mapReceived, this);
     ROS_INFO("tag_amcl: no ~map_file; waiting for a map on %s", map_subscriber_.getTopic().c_str());
+  } else {
+    ROS_INFO("tag_amcl: no ~map_file and use_map_topic false: requesting the map from %s",
+             nh_.resolveName(kStaticMapService).c_str());
+    static_map_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.5), &LocalizerNode::requestStaticMap, this);
   }
+  set_map_server_ = nh_.advertiseService(kSetMapService, &LocalizerNode::setMapService, this);
+  if (params_.save_pose_rate > 0.0) pose_saver_ = std::make_unique<PoseSaver>(private_nh_);
 
   ScanQueue::Params queue_params;
   queue_params.target_frame = params_.odom_frame_id;
@@ -134,6 +145,8 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   clock_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.1), &LocalizerNode::watchClock, this);
   last_clock_ = ros::Time::now();
 }
+
+LocalizerNode::~LocalizerNode() = default;
 
 void LocalizerNode::installMap(std::shared_ptr<const OccupancyMap> map) {
   if (map->countFree() == 0) {
@@ -179,7 +192,14 @@ void LocalizerNode::loadMeasurementPlugins(const std::shared_ptr<const Occupancy
 void LocalizerNode::applyStartupPose() {
   if (params_.has_initial_pose) {
     localizer_->setPose(params_.initial_pose, params_.initial_covariance);
-    ROS_INFO("tag_amcl: initialized at initial_pose (%.3f, %.3f, %.3f)", params_.initial_pose.x,
+    // ~initial_pose_* as this node's save_pose_rate left them (not as a launch file set them since).
+    const bool saved = params_.has_saved_pose && params_.saved_pose.x == params_.initial_pose.x &&
+                       params_.saved_pose.y == params_.initial_pose.y &&
+                       params_.saved_pose.yaw == params_.initial_pose.yaw;
+    resume_pending_ = saved && scans_processed_ == 0;
+    pose_saved_ = saved;
+    ROS_INFO("tag_amcl: initialized at %s (%.3f, %.3f, %.3f)",
+             saved ? "the pose saved by the previous run (save_pose_rate)" : "initial_pose", params_.initial_pose.x,
              params_.initial_pose.y, params_.initial_pose.yaw);
   } else if (params_.global_localization_on_start) {
     if (localizer_->globalLocalization()) ROS_INFO("tag_amcl: global localization on start");
@@ -195,28 +215,59 @@ void LocalizerNode::applyStartupPose() {
 
 void LocalizerNode::mapReceived(const nav_msgs::OccupancyGridConstPtr& msg) {
   if (params_.first_map_only && map_received_) return;
-  const double cells = static_cast<double>(msg->info.width) * msg->info.height;
-  if (msg->info.width == 0 || msg->info.height == 0 || cells > kMaxMapCells ||
-      msg->data.size() != static_cast<size_t>(msg->info.width) * msg->info.height ||
-      !(msg->info.resolution >= kMinMapResolution && msg->info.resolution <= kMaxMapResolution) ||
-      !ToPose2(msg->info.origin).isFinite()) {
-    ROS_ERROR("tag_amcl: ignoring malformed map on %s (%ux%u, %zu cells, resolution %g m/cell; at most %.0g "
+  installMapMessage(*msg, map_subscriber_.getTopic());
+}
+
+bool LocalizerNode::installMapMessage(const nav_msgs::OccupancyGrid& msg, const std::string& source) {
+  const double cells = static_cast<double>(msg.info.width) * msg.info.height;
+  if (msg.info.width == 0 || msg.info.height == 0 || cells > kMaxMapCells ||
+      msg.data.size() != static_cast<size_t>(msg.info.width) * msg.info.height ||
+      !(msg.info.resolution >= kMinMapResolution && msg.info.resolution <= kMaxMapResolution) ||
+      !ToPose2(msg.info.origin).isFinite()) {
+    ROS_ERROR("tag_amcl: ignoring malformed map from %s (%ux%u, %zu cells, resolution %g m/cell; at most %.0g "
               "cells, resolution %g to %g, a finite origin)",
-              map_subscriber_.getTopic().c_str(), msg->info.width, msg->info.height, msg->data.size(),
-              msg->info.resolution, kMaxMapCells, kMinMapResolution, kMaxMapResolution);
+              source.c_str(), msg.info.width, msg.info.height, msg.data.size(), msg.info.resolution, kMaxMapCells,
+              kMinMapResolution, kMaxMapResolution);
+    return false;
+  }
+  if (StripSlash(msg.header.frame_id) != params_.global_frame_id) {
+    ROS_WARN("tag_amcl: map frame '%s' differs from global_frame_id '%s'", msg.header.frame_id.c_str(),
+             params_.global_frame_id.c_str());
+  }
+  ROS_INFO("tag_amcl: received a %ux%u map at %.3f m/cell from %s", msg.info.width, msg.info.height,
+           msg.info.resolution, source.c_str());
+  try {
+    installMap(std::make_shared<OccupancyMap>(FromOccupancyGrid(msg)));
+  } catch (const std::exception& e) {
+    ROS_ERROR("tag_amcl: map from %s: %s", source.c_str(), e.what());
+    return false;
+  }
+  return true;
+}
+
+void LocalizerNode::requestStaticMap(const ros::SteadyTimerEvent&) {
+  const std::string service = nh_.resolveName(kStaticMapService);
+  nav_msgs::GetMap get_map;
+  if (!ros::service::call(service, get_map)) {
+    ROS_INFO_THROTTLE(10.0, "tag_amcl: waiting for the map service %s", service.c_str());
     return;
   }
-  if (StripSlash(msg->header.frame_id) != params_.global_frame_id) {
-    ROS_WARN("tag_amcl: map frame '%s' differs from global_frame_id '%s'",
-             msg->header.frame_id.c_str(), params_.global_frame_id.c_str());
+  // Asked once, as amcl does: later maps come through set_map.
+  static_map_timer_.stop();
+  installMapMessage(get_map.response.map, service);
+}
+
+bool LocalizerNode::setMapService(nav_msgs::SetMap::Request& req, nav_msgs::SetMap::Response& res) {
+  const std::string source = set_map_server_.getService();
+  res.success = installMapMessage(req.map, source);
+  if (!res.success) return true;
+  if (map_publisher_) {  // the node publishes its map: the new one replaces it
+    map_publisher_.publish(req.map);
+    map_metadata_publisher_.publish(req.map.info);
   }
-  ROS_INFO("tag_amcl: received a %ux%u map at %.3f m/cell", msg->info.width, msg->info.height,
-           msg->info.resolution);
-  try {
-    installMap(std::make_shared<OccupancyMap>(FromOccupancyGrid(*msg)));
-  } catch (const std::exception& e) {
-    ROS_ERROR("tag_amcl: %s", e.what());
-  }
+  // As amcl: the map, then the pose in it.
+  res.success = applyInitialPose(req.initial_pose, source);
+  return true;
 }
 
 bool LocalizerNode::laserMount(const std::string& laser_frame, const ros::Time& stamp,
@@ -339,6 +390,7 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   last_scan_stamp_ = std::max(last_scan_stamp_, stamp);
   ++scans_processed_;
 
+  if (resume_pending_) resumeFromSavedPose(stamp, odom_pose);
   if (pending_seed_) submitPendingSeed();
   const ScanUpdate update = localizer_->processScan(odom_pose, scan);
   if (update.seed_applied) reportSeedOutcome(update);
@@ -356,7 +408,10 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
                       "outside [%.2f, %.2f] m); odometry only",
                       stamp.toSec(), msg->ranges.size(), msg->range_min, msg->range_max);
   }
-  if (update.filter_updated && localizer_->hasEstimate()) publishEstimate(stamp, true);
+  if (update.filter_updated && localizer_->hasEstimate()) {
+    publishEstimate(stamp, true);
+    savePoseIfDue(stamp, odom_pose);
+  }
   if (localizer_->hasEstimate()) publishMapToOdom(stamp);
   if (update.filter_updated || localizer_->state() != last_state_) publishStatus(stamp);
 }
@@ -405,6 +460,7 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
                localizer_->transitionReason().c_str());
     }
     last_state_ = state;
+    if (state == LocalizationState::kKidnapped || state == LocalizationState::kGlobal) forgetSavedPose();
   }
   tag_amcl::LocalizationStatus status;
   status.header.stamp = stamp;
@@ -437,38 +493,84 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   status_publisher_.publish(status);
 }
 
+void LocalizerNode::savePoseIfDue(const ros::Time& stamp, const Pose2& odom_pose) {
+  if (!pose_saver_ || localizer_->state() != LocalizationState::kTracking) return;
+  const ros::WallTime now = ros::WallTime::now();
+  if (pose_saved_ && (now - last_pose_save_).toSec() < 1.0 / params_.save_pose_rate) return;
+  last_pose_save_ = now;
+  pose_saved_ = true;
+  SavedPose saved;
+  saved.pose = localizer_->estimate();
+  saved.covariance = localizer_->covariance();
+  saved.odom = odom_pose;
+  saved.stamp = stamp.toSec();
+  pose_saver_->save(saved);
+}
+
+void LocalizerNode::forgetSavedPose() {
+  // A restart must not resume from a pose the node itself no longer believes.
+  if (!pose_saver_ || !pose_saved_) return;
+  pose_saved_ = false;
+  pose_saver_->forget();
+  ROS_INFO("tag_amcl: %s: the saved pose is removed from the parameter server (a restart waits for a pose)",
+           ToString(localizer_->state()).c_str());
+}
+
+void LocalizerNode::resumeFromSavedPose(const ros::Time& stamp, const Pose2& odom_pose) {
+  resume_pending_ = false;
+  const Pose2 moved = Between(params_.saved_odom, odom_pose);
+  const double elapsed = stamp.toSec() - params_.saved_stamp;
+  const double distance = std::hypot(moved.x, moved.y);
+  if (!(elapsed >= 0.0) || distance > kMaxResumeSpeed * elapsed + kResumeSlack) {
+    ROS_WARN("tag_amcl: odometry moved %.2f m in the %.1f s since the pose was saved (odometry restarted?): "
+             "starting from the saved pose as it is",
+             distance, elapsed);
+    return;
+  }
+  const Pose2 carried = params_.saved_pose * moved;
+  localizer_->setPose(carried, params_.initial_covariance);
+  ROS_INFO("tag_amcl: resumed from the pose saved %.1f s ago, carried %.2f m by odometry to (%.3f, %.3f, %.3f)",
+           elapsed, distance, carried.x, carried.y, carried.yaw);
+}
+
 void LocalizerNode::initialPoseReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg) {
-  const std::string frame = StripSlash(msg->header.frame_id);
+  applyInitialPose(*msg, initial_pose_subscriber_.getTopic());
+}
+
+bool LocalizerNode::applyInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg, const std::string& source) {
+  const std::string frame = StripSlash(msg.header.frame_id);
   if (frame.empty()) {
-    ROS_WARN("tag_amcl: initial pose has an empty frame_id; assuming '%s'",
+    ROS_WARN("tag_amcl: initial pose from %s has an empty frame_id; assuming '%s'", source.c_str(),
              params_.global_frame_id.c_str());
   } else if (frame != params_.global_frame_id) {
-    ROS_WARN("tag_amcl: ignoring initial pose in frame '%s'; initial poses must be in the global "
+    ROS_WARN("tag_amcl: ignoring initial pose from %s in frame '%s'; initial poses must be in the global "
              "frame '%s'",
-             frame.c_str(), params_.global_frame_id.c_str());
-    return;
+             source.c_str(), frame.c_str(), params_.global_frame_id.c_str());
+    return false;
   }
   if (!localizer_) {
-    ROS_WARN("tag_amcl: ignoring initial pose: no map yet");
-    return;
+    ROS_WARN("tag_amcl: ignoring initial pose from %s: no map yet", source.c_str());
+    return false;
   }
-  Pose2 pose = ToPose2(msg->pose.pose);
-  const Eigen::Matrix3d covariance = ToCovariance3(msg->pose.covariance);
+  Pose2 pose = ToPose2(msg.pose.pose);
+  const Eigen::Matrix3d covariance = ToCovariance3(msg.pose.covariance);
   if (!pose.isFinite() || !covariance.allFinite() || covariance.diagonal().minCoeff() < 0.0) {
-    ROS_WARN("tag_amcl: ignoring initial pose with non-finite values or negative variances");
-    return;
+    ROS_WARN("tag_amcl: ignoring initial pose from %s with non-finite values or negative variances",
+             source.c_str());
+    return false;
   }
   // The pose is for its stamp; the robot may have moved since. Carry it
   // forward by the odometry between then and now (amcl does the same).
-  if (!msg->header.stamp.isZero()) {
-    const std::string stamp_problem = StampProblem(msg->header.stamp, ros::Time::now(), kMaxStampAheadOfClock);
+  if (!msg.header.stamp.isZero()) {
+    const std::string stamp_problem = StampProblem(msg.header.stamp, ros::Time::now(), kMaxStampAheadOfClock);
     if (!stamp_problem.empty()) {
-      ROS_WARN("tag_amcl: ignoring initial pose: %s (stamp 0 means now)", stamp_problem.c_str());
-      return;
+      ROS_WARN("tag_amcl: ignoring initial pose from %s: %s (stamp 0 means now)", source.c_str(),
+               stamp_problem.c_str());
+      return false;
     }
     try {
       const geometry_msgs::TransformStamped motion = tf_buffer_->lookupTransform(
-          params_.base_frame_id, msg->header.stamp, params_.base_frame_id, ros::Time(0),
+          params_.base_frame_id, msg.header.stamp, params_.base_frame_id, ros::Time(0),
           params_.odom_frame_id, ros::Duration(0.5));
       // motion: base at the latest time expressed in base at the pose's stamp.
       pose = pose * ToPose2(motion.transform);
@@ -478,8 +580,11 @@ void LocalizerNode::initialPoseReceived(const geometry_msgs::PoseWithCovarianceS
     }
   }
   localizer_->setPose(pose, covariance);
-  ROS_INFO("tag_amcl: initial pose (%.3f, %.3f, %.3f) received", pose.x, pose.y, pose.yaw);
+  resume_pending_ = false;  // a pose given now beats one saved before
+  ROS_INFO("tag_amcl: initial pose (%.3f, %.3f, %.3f) received from %s", pose.x, pose.y, pose.yaw,
+           source.c_str());
   publishStatus(ros::Time::now());
+  return true;
 }
 
 bool LocalizerNode::globalLocalizationService(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {

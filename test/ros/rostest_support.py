@@ -288,6 +288,24 @@ class BoxWorld:
                     % (name, self.RESOLUTION, self.ORIGIN[0], self.ORIGIN[1]))
         return yaml_path
 
+    def occupancy_grid(self, origin_shift=(0.0, 0.0), frame="map"):
+        """The map as map_server publishes it (nav_msgs/OccupancyGrid: 100, 0, -1), its
+        origin moved by origin_shift (the same room in a map frame shifted by -origin_shift)."""
+        from nav_msgs.msg import OccupancyGrid
+        image = self.grid()[::-1, :]  # row 0 at the bottom
+        cells = np.full(image.shape, -1, dtype=np.int8)
+        cells[image == 0] = 100
+        cells[image == 254] = 0
+        grid = OccupancyGrid()
+        grid.header.frame_id = frame
+        grid.info.resolution = self.RESOLUTION
+        grid.info.height, grid.info.width = cells.shape
+        grid.info.origin.position.x = self.ORIGIN[0] + origin_shift[0]
+        grid.info.origin.position.y = self.ORIGIN[1] + origin_shift[1]
+        grid.info.origin.orientation.w = 1.0
+        grid.data = cells.flatten().tolist()
+        return grid
+
     def free_mask(self):
         """Boolean grid (row j from the bottom) of the free cells, as the node should read them."""
         return self.grid()[::-1, :] == 254

@@ -6,7 +6,9 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <pluginlib/class_loader.hpp>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/SetMap.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_srvs/Empty.h>
@@ -23,6 +25,7 @@
 #include "tag_amcl/ros/localizer_node_params.h"
 #include "tag_amcl/ros/measurement_model.h"
 #include "tag_amcl/ros/measurement_plugin_list.h"
+#include "tag_amcl/ros/pose_saver.h"
 #include "tag_amcl/ros/reason_throttle.h"
 #include "tag_amcl/ros/scan_queue.h"
 
@@ -33,17 +36,24 @@ class LocalizerNode {
   // Throws std::runtime_error with one line on a bad configuration (bad
   // parameter, unreadable map file).
   LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+  ~LocalizerNode();
 
  private:
   void installMap(std::shared_ptr<const OccupancyMap> map);
   void loadMeasurementPlugins(const std::shared_ptr<const OccupancyMap>& map);
   void mapReceived(const nav_msgs::OccupancyGridConstPtr& msg);
+  // Checks a map message (size, resolution, origin) and installs it; false,
+  // with one logged line naming `source`, when it is refused.
+  bool installMapMessage(const nav_msgs::OccupancyGrid& msg, const std::string& source);
+  void requestStaticMap(const ros::SteadyTimerEvent&);
+  bool setMapService(nav_msgs::SetMap::Request& req, nav_msgs::SetMap::Response& res);
   void scanReceived(const sensor_msgs::LaserScanConstPtr& msg);
   void processPendingScans();
   void processScan(const sensor_msgs::LaserScanConstPtr& msg);
   void scanDropped(const sensor_msgs::LaserScanConstPtr& msg, const std::string& why);
   void pollPendingScans(const ros::SteadyTimerEvent&);
   void initialPoseReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg);
+  bool applyInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg, const std::string& source);
   bool globalLocalizationService(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool noMotionUpdateService(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   void tagSeedReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg);
@@ -61,6 +71,11 @@ class LocalizerNode {
   void publishEstimate(const ros::Time& stamp, bool particles_changed);
   void publishMapToOdom(const ros::Time& stamp);
   void publishStatus(const ros::Time& stamp);
+  // save_pose_rate: the estimate to ~initial_pose_* (amcl) and ~saved_* (ours).
+  void savePoseIfDue(const ros::Time& stamp, const Pose2& odom_pose);
+  void forgetSavedPose();
+  // First scan after a restart: the saved pose carried by the odometry since it was saved.
+  void resumeFromSavedPose(const ros::Time& stamp, const Pose2& odom_pose);
 
   ros::NodeHandle nh_, private_nh_;
   LocalizerNodeParams params_;
@@ -80,8 +95,9 @@ class LocalizerNode {
   ros::Subscriber scan_subscriber_, initial_pose_subscriber_, map_subscriber_, tag_seed_subscriber_;
   ros::Publisher pose_publisher_, particle_publisher_, status_publisher_;
   ros::Publisher map_publisher_, map_metadata_publisher_;
-  ros::ServiceServer global_localization_server_, nomotion_server_, reseed_server_;
+  ros::ServiceServer global_localization_server_, nomotion_server_, reseed_server_, set_map_server_;
   ros::SteadyTimer clock_timer_;
+  ros::SteadyTimer static_map_timer_;  // use_map_topic false: asks static_map until it answers
   diagnostic_updater::Updater diagnostics_;
 
   std::map<std::string, geometry_msgs::Transform> laser_mounts_;  // static per frame
@@ -94,6 +110,10 @@ class LocalizerNode {
   bool map_received_ = false;
   LocalizationState last_state_ = LocalizationState::kUninitialized;
   uint64_t scans_processed_ = 0;
+  std::unique_ptr<PoseSaver> pose_saver_;  // save_pose_rate > 0
+  ros::WallTime last_pose_save_;
+  bool pose_saved_ = false;       // ~initial_pose_* hold a pose this node saved
+  bool resume_pending_ = false;   // started from a saved pose; carry it forward at the first scan
 
   // A tag seed waiting for the odometry at its stamp (tf may lag the image).
   geometry_msgs::PoseWithCovarianceStampedConstPtr pending_seed_;

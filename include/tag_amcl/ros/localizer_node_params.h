@@ -18,8 +18,11 @@ struct LocalizerNodeParams {
   std::string base_frame_id = "base_link"; // amcl
   double transform_tolerance = 0.1;        // s, amcl: map->odom is post-dated by this
   bool tf_broadcast = true;                // amcl
-  bool use_map_topic = false;              // amcl: take the map from the `map` topic
-  bool first_map_only = false;             // amcl
+  // amcl: true: the map comes on the `map` topic; false: it is requested once
+  // from the `static_map` service. amcl's default is false; ours is true, as
+  // the topic serves map_server and SLAM nodes alike. Unused with map_file.
+  bool use_map_topic = true;
+  bool first_map_only = false;             // amcl: later maps on the topic are ignored
   std::string map_file;                    // ours: map_server YAML loaded by the node
   double gui_publish_rate = -1.0;          // Hz cap on particlecloud, amcl (-1: every update)
   // Initial pose (amcl: initial_pose_x/y/a, initial_cov_xx/yy/aa). Unlike amcl,
@@ -29,6 +32,17 @@ struct LocalizerNodeParams {
   Pose2 initial_pose;
   Eigen::Matrix3d initial_covariance = Eigen::Vector3d(0.25, 0.25, std::pow(M_PI / 12.0, 2)).asDiagonal();
   bool global_localization_on_start = false;  // ours
+  // amcl: Hz at which the estimate is stored as ~initial_pose_* / ~initial_cov_*
+  // while TRACKING, so that a restarted node resumes (<= 0: never).
+  double save_pose_rate = 0.5;
+  // Written beside them by the node (ours, ~saved_pose_*, ~saved_odom_*): the
+  // saved estimate again, its odometry pose and ROS time. A node restarted
+  // while the robot moved carries the saved pose forward by the odometry
+  // since then, as long as ~initial_pose_* still holds the saved pose (not one
+  // a launch file set since).
+  bool has_saved_pose = false;
+  Pose2 saved_pose, saved_odom;
+  double saved_stamp = 0.0;
   // Beam angles: replace the scan's angle_increment (0: keep). For logs whose
   // LaserScan increment is known wrong (the Freiburg logs: see data README).
   double laser_angle_increment_override = 0.0;

@@ -12,6 +12,8 @@ constexpr char kParticleCloudTopic[] = "particlecloud";
 constexpr char kStatusTopic[] = "status";  // private: ~status
 constexpr char kGlobalLocalizationService[] = "global_localization";
 constexpr char kNoMotionUpdateService[] = "request_nomotion_update";
+constexpr char kSetMapService[] = "set_map";
+constexpr char kStaticMapService[] = "static_map";  // asked when use_map_topic is false
 // Ours.
 constexpr char kTagSeedTopic[] = "tag_seed";
 constexpr char kReseedService[] = "reseed_from_tags";  // private: ~reseed_from_tags
