@@ -94,6 +94,7 @@ install(TARGETS tag_amcl_core tag_amcl_ros ${PLUGIN_LIBRARIES} ${PROGRAMS}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config maps scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS nodes/tag_amcl_play_bag DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------
 # Tests: every test/unit/**/*_test.cpp is one gtest binary (no ROS master);

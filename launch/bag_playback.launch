@@ -9,7 +9,7 @@
      the robot with:
        rosbag record /scan /tf /tf_static /usb_cam/image_raw/compressed /usb_cam/camera_info -->
 <launch>
-  <arg name="bag" doc="the bag file"/>
+  <arg name="bag" doc="the bag file (a relative path: from the directory roslaunch is started in)"/>
   <arg name="map_file" doc="map_server YAML of the map"/>
   <arg name="tag_map" default="" doc="tag map (config/tags/*.yaml); needed when tags:=true"/>
   <arg name="rate" default="1.0" doc="rosbag play rate"/>
@@ -25,10 +25,11 @@
 
   <param name="use_sim_time" value="true"/>
   <!-- The localizers subscribe before the first message: a short delay keeps
-       the bag's start (its tf_static, the first scans) from being lost. The
-       nodes stay up after the bag ends (inspect the result in rviz). -->
-  <node pkg="rosbag" type="play" name="player" output="screen"
-        args="--clock --delay=2 --rate=$(arg rate) --start=$(arg start) $(arg bag)"/>
+       the bag's start (its tf_static, the first scans) from being lost. A bag
+       that cannot be played ends the launch with one line; once it has played
+       through, the nodes stay up (inspect the result in rviz). -->
+  <node pkg="tag_amcl" type="tag_amcl_play_bag" name="player" output="screen" required="true"
+        args="$(arg bag) --clock --delay=2 --rate=$(arg rate) --start=$(arg start)"/>
   <node if="$(arg mounts)" pkg="tag_amcl" type="tag_amcl_sensor_mounts" name="sensor_mounts" output="screen">
     <rosparam file="$(find tag_amcl)/config/robotino_mounts.yaml" command="load"/>
   </node>

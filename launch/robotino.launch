@@ -21,10 +21,11 @@
   <arg name="mounts_file" default="$(find tag_amcl)/config/robotino_mounts.yaml"/>
   <arg name="localizer_params" default="$(find tag_amcl)/config/robotino.yaml"/>
   <arg name="tag_params" default="$(find tag_amcl)/config/tag_localizer.yaml"/>
-  <arg name="use_sim_time" default="false" doc="true when the drivers are a bag played with --clock"/>
+  <arg name="use_sim_time" default="false"
+       doc="true sets /use_sim_time (drivers replaced by a bag played with --clock); false leaves it as it is, so a simulator on sim time keeps it"/>
   <arg name="rviz" default="false"/>
 
-  <param name="use_sim_time" value="$(arg use_sim_time)"/>
+  <param if="$(arg use_sim_time)" name="use_sim_time" value="true"/>
   <node if="$(arg mounts)" pkg="tag_amcl" type="tag_amcl_sensor_mounts" name="sensor_mounts" output="screen"
         required="true">
     <rosparam file="$(arg mounts_file)" command="load"/>

@@ -190,27 +190,37 @@ void LocalizerNode::loadMeasurementPlugins(const std::shared_ptr<const Occupancy
 }
 
 void LocalizerNode::applyStartupPose() {
+  // ~initial_pose_* as this node's save_pose_rate left them (not as a launch
+  // file set them since): decided at the first scan, against its odometry.
+  const bool saved = params_.has_saved_pose && params_.has_initial_pose &&
+                     params_.saved_pose.x == params_.initial_pose.x &&
+                     params_.saved_pose.y == params_.initial_pose.y &&
+                     params_.saved_pose.yaw == params_.initial_pose.yaw;
+  if (saved && scans_processed_ == 0) {
+    resume_pending_ = true;
+    pose_saved_ = true;
+    ROS_INFO("tag_amcl: a pose saved by a previous run (save_pose_rate) is on the parameter server: (%.3f, %.3f, "
+             "%.3f); the first scan's odometry says whether it still holds",
+             params_.initial_pose.x, params_.initial_pose.y, params_.initial_pose.yaw);
+    publishStatus(ros::Time::now());
+    return;
+  }
   if (params_.has_initial_pose) {
     localizer_->setPose(params_.initial_pose, params_.initial_covariance);
-    // ~initial_pose_* as this node's save_pose_rate left them (not as a launch file set them since).
-    const bool saved = params_.has_saved_pose && params_.saved_pose.x == params_.initial_pose.x &&
-                       params_.saved_pose.y == params_.initial_pose.y &&
-                       params_.saved_pose.yaw == params_.initial_pose.yaw;
-    resume_pending_ = saved && scans_processed_ == 0;
-    pose_saved_ = saved;
-    ROS_INFO("tag_amcl: initialized at %s (%.3f, %.3f, %.3f)",
-             saved ? "the pose saved by the previous run (save_pose_rate)" : "initial_pose", params_.initial_pose.x,
+    ROS_INFO("tag_amcl: initialized at initial_pose (%.3f, %.3f, %.3f)", params_.initial_pose.x,
              params_.initial_pose.y, params_.initial_pose.yaw);
   } else if (params_.global_localization_on_start) {
     if (localizer_->globalLocalization()) ROS_INFO("tag_amcl: global localization on start");
   } else {
-    ROS_INFO("tag_amcl: UNINITIALIZED; waiting for %s, %s or %s",
-             nh_.resolveName(kInitialPoseTopic).c_str(),
-             params_.localizer.seeding.use_tag_seeds ? nh_.resolveName(kTagSeedTopic).c_str()
-                                                     : "(tag seeds off)",
-             nh_.resolveName(kGlobalLocalizationService).c_str());
+    logWaitingForPose();
   }
   publishStatus(ros::Time::now());
+}
+
+void LocalizerNode::logWaitingForPose() {
+  ROS_INFO("tag_amcl: UNINITIALIZED; waiting for %s, %s or %s", nh_.resolveName(kInitialPoseTopic).c_str(),
+           params_.localizer.seeding.use_tag_seeds ? nh_.resolveName(kTagSeedTopic).c_str() : "(tag seeds off)",
+           nh_.resolveName(kGlobalLocalizationService).c_str());
 }
 
 void LocalizerNode::mapReceived(const nav_msgs::OccupancyGridConstPtr& msg) {
@@ -460,7 +470,9 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
                localizer_->transitionReason().c_str());
     }
     last_state_ = state;
-    if (state == LocalizationState::kKidnapped || state == LocalizationState::kGlobal) forgetSavedPose();
+    if (state == LocalizationState::kKidnapped || state == LocalizationState::kGlobal) {
+      forgetSavedPose(ToString(state));
+    }
   }
   tag_amcl::LocalizationStatus status;
   status.header.stamp = stamp;
@@ -507,13 +519,13 @@ void LocalizerNode::savePoseIfDue(const ros::Time& stamp, const Pose2& odom_pose
   pose_saver_->save(saved);
 }
 
-void LocalizerNode::forgetSavedPose() {
+void LocalizerNode::forgetSavedPose(const std::string& why) {
   // A restart must not resume from a pose the node itself no longer believes.
   if (!pose_saver_ || !pose_saved_) return;
   pose_saved_ = false;
   pose_saver_->forget();
   ROS_INFO("tag_amcl: %s: the saved pose is removed from the parameter server (a restart waits for a pose)",
-           ToString(localizer_->state()).c_str());
+           why.c_str());
 }
 
 void LocalizerNode::resumeFromSavedPose(const ros::Time& stamp, const Pose2& odom_pose) {
@@ -521,10 +533,20 @@ void LocalizerNode::resumeFromSavedPose(const ros::Time& stamp, const Pose2& odo
   const Pose2 moved = Between(params_.saved_odom, odom_pose);
   const double elapsed = stamp.toSec() - params_.saved_stamp;
   const double distance = std::hypot(moved.x, moved.y);
+  // Time that went back is another run (a bag, a simulator); odometry that
+  // moved further than the robot can is another odometry (its driver
+  // restarted): the saved pose says nothing about where the robot is now.
   if (!(elapsed >= 0.0) || distance > kMaxResumeSpeed * elapsed + kResumeSlack) {
-    ROS_WARN("tag_amcl: odometry moved %.2f m in the %.1f s since the pose was saved (odometry restarted?): "
-             "starting from the saved pose as it is",
-             distance, elapsed);
+    ROS_INFO("tag_amcl: the saved pose is from another run (%.1f s and %.2f m of odometry since it was saved): "
+             "not used",
+             elapsed, distance);
+    forgetSavedPose("saved by another run");
+    params_.has_initial_pose = params_.has_saved_pose = false;  // nor by a later reset or map
+    if (params_.global_localization_on_start && localizer_->globalLocalization()) {
+      ROS_INFO("tag_amcl: global localization on start");
+    } else {
+      logWaitingForPose();
+    }
     return;
   }
   const Pose2 carried = params_.saved_pose * moved;

@@ -26,6 +26,10 @@ std::string StripSlash(const std::string& frame) {
   return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame;
 }
 
+// The first frames of a start or of a bag often come before their
+// camera_info: skipping them is only worth a warning when it lasts (s, wall).
+constexpr double kCameraInfoGrace = 2.0;
+
 }  // namespace
 
 TagLocalizerNode::TagLocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
@@ -96,6 +100,7 @@ void TagLocalizerNode::cameraInfoReceived(const sensor_msgs::CameraInfoConstPtr&
     return;
   }
   camera_info_ = msg;
+  images_without_info_since_ = ros::WallTime();
   ROS_INFO("tag_localizer: camera %ux%u, fx %.1f, distortion %s", msg->width, msg->height, msg->K[0],
            msg->distortion_model.c_str());
 }
@@ -134,8 +139,7 @@ void TagLocalizerNode::compressedImageReceived(const sensor_msgs::CompressedImag
   // Before decoding: a header declaring another size than the camera's would
   // be decoded only to be skipped, and may declare gigapixels.
   if (!camera_info_) {
-    ROS_WARN_THROTTLE(5.0, "tag_localizer: no camera_info on %s yet; image skipped",
-                      camera_info_subscriber_.getTopic().c_str());
+    imageWithoutCameraInfo();
     return;
   }
   const std::string size_problem = CompressedImageSizeProblem(*msg, camera_info_->width, camera_info_->height);
@@ -172,11 +176,22 @@ bool TagLocalizerNode::cameraMount(const std_msgs::Header& header, Eigen::Isomet
   return true;
 }
 
+void TagLocalizerNode::imageWithoutCameraInfo() {
+  const ros::WallTime now = ros::WallTime::now();
+  if (images_without_info_since_.isZero()) images_without_info_since_ = now;
+  const double waiting = (now - images_without_info_since_).toSec();
+  if (waiting >= kCameraInfoGrace) {
+    ROS_WARN_THROTTLE(5.0, "tag_localizer: no camera_info on %s for %.0f s of images; images skipped",
+                      camera_info_subscriber_.getTopic().c_str(), waiting);
+  } else {
+    ROS_DEBUG("tag_localizer: no camera_info on %s yet; image skipped", camera_info_subscriber_.getTopic().c_str());
+  }
+}
+
 void TagLocalizerNode::processFrame(const cv::Mat& gray, const std_msgs::Header& header,
                                     const ros::WallTime& started) {
   if (!localizer_) {
-    ROS_WARN_THROTTLE(5.0, "tag_localizer: no camera_info on %s yet; image skipped",
-                      camera_info_subscriber_.getTopic().c_str());
+    imageWithoutCameraInfo();
     return;
   }
   // A seed stamped far ahead of the clock would be refused downstream; say

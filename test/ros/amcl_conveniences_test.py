@@ -13,6 +13,9 @@ with use_map_topic false and save_pose_rate 5 Hz. The steps run in order:
       master while the robot drove on: TRACKING at its first update, at the
       robot's pose (the saved pose carried by the odometry since), not where
       it was saved
+  35  the same with a saved pose from another run (saved "later" than now,
+      as after a bag or a simulator started again): not used, removed from
+      the parameter server, the node starts UNINITIALIZED
   40  set_map: the same room in a map frame shifted by (2, 1) m with the
       pose in it: TRACKING in the new frame
   50  set_map with a malformed map: success false, one error line, the node
@@ -181,7 +184,7 @@ class AmclConveniencesTest(unittest.TestCase):
         self.sim.wait_sim(4.0)  # the robot drives on while no localizer runs
         status_start, pose_start = self.status.count(), self.poses.count()
         type(self).node = support.NodeProcess(NODE, None, log_dir=self.tmp)  # the parameters as left
-        self.assertTrue(self.wait_log(r"initialized at the pose saved by the previous run", timeout=20.0))
+        self.assertTrue(self.wait_log(r"a pose saved by a previous run", timeout=20.0))
         first = self.poses.wait_for(timeout=30.0, start=pose_start)
         self.assertIsNotNone(first, "no amcl_pose after the restart")
         truth = self.sim.truth_at(first.header.stamp)
@@ -196,6 +199,28 @@ class AmclConveniencesTest(unittest.TestCase):
         self.assertIsNotNone(updated)
         self.assertEqual(updated.state, TRACKING, "not TRACKING at the first update after the restart")
         self.assertTrue(self.wait_log(r"resumed from the pose saved .* carried", timeout=5.0))
+        self.assert_alive()
+
+    # 35 ---------------------------------------------------------------------------------
+    def test_35_a_pose_saved_by_another_run_is_not_used(self):
+        self.assertIsNotNone(self.wait_tracking_near(start=max(self.poses.count() - 1, 0)))
+        self.node.process.kill()
+        self.node.wait(10.0)
+        self.node.stop()
+        # Saved 100 s "after" now: another timeline (the amcl keys still hold the pose).
+        rospy.set_param("/%s/saved_pose_stamp" % NODE, self.sim.now().to_sec() + 100.0)
+        status_start, pose_start = self.status.count(), self.poses.count()
+        type(self).node = support.NodeProcess(NODE, None, log_dir=self.tmp)
+        self.assertTrue(self.wait_log(r"the saved pose is from another run .*: not used", timeout=30.0),
+                        self.node.stdout()[-2000:])
+        gone = support.wait_until(lambda: not any(rospy.has_param("/%s/%s" % (NODE, k)) for k in SAVED_KEYS),
+                                  10.0)
+        self.assertTrue(gone, "the saved pose of another run is left on the parameter server")
+        self.sim.wait_sim(2.0)
+        self.assertEqual(self.poses.count(), pose_start, "a pose published from another run's saved pose")
+        last = self.status.wait_for(timeout=10.0, start=status_start)
+        self.assertIsNotNone(last)
+        self.assertEqual(self.status.last().state, LocalizationStatus.UNINITIALIZED)
         self.assert_alive()
 
     # 40 ---------------------------------------------------------------------------------

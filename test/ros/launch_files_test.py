@@ -5,16 +5,26 @@
       tf: base_link -> camera_optical_frame is the REP-103 optical rotation
       at the camera's mount
   20  a mount without a child frame: exit 1, one line naming the entry
-  30  bag_playback.launch on a 12 s factory bag written here (camera 5 Hz):
-      rosbag play --clock, the tag localizer seeds the filter, the last
-      amcl_pose is within 0.05 m / 1 deg of the truth
+  30  bag_playback.launch on a 12 s factory bag written here (camera 5 Hz),
+      given as a path relative to the directory roslaunch runs in: rosbag
+      play --clock, the tag localizer seeds the filter, the last amcl_pose is
+      within 0.05 m / 1 deg of the truth
+  35  bag_playback.launch with a bag that does not exist: the launch ends
+      with one line naming the path
   40  robotino.launch with its topic arguments: the localizer subscribes to
       the remapped scan, the tag localizer to the remapped image and its
-      sibling camera_info, the mounts are on /tf_static
+      sibling camera_info, the mounts are on /tf_static; /use_sim_time is
+      left as it was
+  50  the README's "simulator as a stand-in robot": tag_amcl_sim_node and
+      robotino.launch with the README's arguments: TRACKING near the truth
+
+Every roslaunch output is read as a user would: no "File system loop", no
+FATAL or ERROR, and no warning but those listed in EXPECTED_WARNINGS.
 """
 
 import math
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -34,17 +44,38 @@ from rostest_support import (SCENARIO_START_TIME, NodeProcess, TopicLog, node_ex
                              wait_until, write_sim_bag)
 
 BAG_SECONDS = 12.0
+ANSI = re.compile(r"\x1b\[[0-9;]*m")
+# Warnings a user may see on a healthy start, each with its reason.
+EXPECTED_WARNINGS = [
+]
 MAX_XY_ERROR = 0.05
 MAX_YAW_ERROR = math.radians(1.0)
 
 
-def roslaunch(launch_file, args, log_path):
+def roslaunch(launch_file, args, log_path, cwd=None):
     """`roslaunch tag_amcl FILE args` on this test's master, in its own process group."""
     log = open(log_path, "w")
+    env = dict(os.environ, PWD=cwd) if cwd else None
     process = subprocess.Popen(["roslaunch", "tag_amcl", launch_file] + args, stdout=log,
                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                               start_new_session=True)
+                               start_new_session=True, cwd=cwd, env=env)
     return process, log
+
+
+def read_log(path):
+    with open(path) as f:
+        return ANSI.sub("", f.read())
+
+
+def alarming_lines(output):
+    """The lines of a roslaunch output that a user should not see on a healthy run."""
+    bad = []
+    for line in output.splitlines():
+        if "File system loop" in line or "[FATAL]" in line or "[ERROR]" in line:
+            bad.append(line)
+        elif "[ WARN]" in line and not any(re.search(p, line) for p in EXPECTED_WARNINGS):
+            bad.append(line)
+    return bad
 
 
 def stop(process, timeout=15.0):
@@ -76,7 +107,7 @@ class LaunchFilesTest(unittest.TestCase):
                            log_dir=self.tmp)
         try:
             buffer = tf2_ros.Buffer()
-            tf2_ros.TransformListener(buffer)
+            listener = tf2_ros.TransformListener(buffer)
             t = buffer.lookup_transform("base_link", "camera_optical_frame", rospy.Time(0), rospy.Duration(20.0))
             self.assertAlmostEqual(t.transform.translation.x, 0.1, places=6)
             self.assertAlmostEqual(t.transform.translation.z, 0.45, places=6)
@@ -87,6 +118,7 @@ class LaunchFilesTest(unittest.TestCase):
                 self.assertAlmostEqual(got, want, places=6)
             laser = buffer.lookup_transform("base_link", "laser", rospy.Time(0), rospy.Duration(5.0))
             self.assertAlmostEqual(laser.transform.translation.x, 0.12, places=6)
+            listener.unregister()  # later steps run on sim time
         finally:
             node.stop()
 
@@ -102,16 +134,21 @@ class LaunchFilesTest(unittest.TestCase):
         self.assertEqual(len(lines), 1, node.stderr())
         self.assertIn("~mounts[0].child", lines[0])
 
+    def assert_quiet(self, log_path):
+        bad = alarming_lines(read_log(log_path))
+        self.assertEqual(bad, [], "roslaunch printed what a healthy run should not:\n" + "\n".join(bad))
+
     def test_30_bag_playback_launch(self):
         bag = os.path.join(self.tmp, "factory.bag")
         write_sim_bag("factory", bag, camera_rate=5.0, duration=BAG_SECONDS)
         status = TopicLog("/tag_amcl/status", LocalizationStatus)
         poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
         truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        log_path = os.path.join(self.tmp, "bag_playback.log")
         launch, log = roslaunch("bag_playback.launch", [
-            "bag:=" + bag, "map_file:=" + os.path.join(self.root, "maps", "factory.yaml"),
+            "bag:=factory.bag", "map_file:=" + os.path.join(self.root, "maps", "factory.yaml"),
             "tag_map:=" + os.path.join(self.root, "config", "tags", "factory.yaml")],
-            os.path.join(self.tmp, "bag_playback.log"))
+            log_path, cwd=self.tmp)
         try:
             end = SCENARIO_START_TIME + BAG_SECONDS - 1.0
             done = wait_until(lambda: poses.last() is not None and poses.last().header.stamp.to_sec() >= end,
@@ -128,12 +165,35 @@ class LaunchFilesTest(unittest.TestCase):
             rospy.loginfo("bag_playback.launch: last pose %.4f m / %.3f deg from the truth", xy, math.degrees(yaw))
             self.assertLessEqual(xy, MAX_XY_ERROR)
             self.assertLessEqual(yaw, MAX_YAW_ERROR)
+            self.assertIsNone(launch.poll(), "the launch must stay up after the bag (rviz)")
+            self.assertTrue(wait_until(lambda: "played through" in read_log(log_path), 60.0, period=0.1))
+            self.assertIsNone(launch.poll(), "the launch must stay up after the bag (rviz)")
         finally:
             stop(launch)
             log.close()
             rospy.set_param("/use_sim_time", False)
+        self.assert_quiet(log_path)
+
+    def test_35_bag_playback_missing_bag(self):
+        log_path = os.path.join(self.tmp, "missing_bag.log")
+        launch, log = roslaunch("bag_playback.launch", [
+            "bag:=no_such.bag", "map_file:=" + os.path.join(self.root, "maps", "factory.yaml"), "tags:=false"],
+            log_path, cwd=self.tmp)
+        try:
+            launch.wait(60.0)
+        except subprocess.TimeoutExpired:
+            pass
+        finally:
+            ended = launch.poll() is not None
+            stop(launch)
+            log.close()
+            rospy.set_param("/use_sim_time", False)
+        output = read_log(log_path)
+        self.assertTrue(ended, "the launch waits on a bag that does not exist:\n" + output[-2000:])
+        self.assertIn("no bag at %s" % os.path.join(self.tmp, "no_such.bag"), output)
 
     def test_40_robotino_launch_topics(self):
+        rospy.set_param("/use_sim_time", True)  # as a simulator on sim time has it
         launch, log = roslaunch("robotino.launch", [
             "map_file:=" + os.path.join(self.root, "maps", "factory.yaml"),
             "tag_map:=" + os.path.join(self.root, "config", "tags", "factory.yaml"),
@@ -145,12 +205,50 @@ class LaunchFilesTest(unittest.TestCase):
                                        subscriber_count("/c920/camera_info") >= 1, 60.0, period=0.1),
                             "the nodes did not subscribe to the remapped topics")
             buffer = tf2_ros.Buffer()
-            tf2_ros.TransformListener(buffer)
+            listener = tf2_ros.TransformListener(buffer)
             buffer.lookup_transform("base_link", "camera_optical_frame", rospy.Time(0), rospy.Duration(20.0))
+            listener.unregister()
             self.assertIsNone(launch.poll(), "robotino.launch exited")
+            self.assertIs(rospy.get_param("/use_sim_time"), True, "robotino.launch reset /use_sim_time")
         finally:
             stop(launch)
             log.close()
+            rospy.set_param("/use_sim_time", False)
+
+    def test_50_simulator_as_the_robot(self):
+        # README "The simulator as a stand-in robot", with the package's paths.
+        rospy.set_param("/use_sim_time", True)
+        sim = NodeProcess("tag_amcl_sim", {"scenario": os.path.join(self.root, "scenarios", "factory.yaml"),
+                                           "omnicam": False},
+                          executable=node_executable("tag_amcl_sim_node"), log_dir=self.tmp)
+        status = TopicLog("/tag_amcl/status", LocalizationStatus)
+        poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
+        truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        log_path = os.path.join(self.tmp, "robotino_sim.log")
+        launch, log = roslaunch("robotino.launch", [
+            "map_file:=" + os.path.join(self.root, "maps", "factory.yaml"),
+            "tag_map:=" + os.path.join(self.root, "config", "tags", "factory.yaml"),
+            "scan:=/scan", "image:=/camera/image_raw", "mounts:=false"], log_path)
+        try:
+            tracking = status.wait_for(lambda m: m.state == LocalizationStatus.TRACKING, timeout=90.0)
+            self.assertIsNotNone(tracking, "not TRACKING; roslaunch said:\n" + read_log(log_path)[-3000:])
+            start = poses.count()
+            self.assertIsNotNone(poses.wait_for(timeout=30.0, start=start + 5))
+            pose = poses.last()
+            reference = truth_at(truth, pose.header.stamp)
+            self.assertIsNotNone(reference, "no ground truth at the last pose's stamp")
+            xy, yaw = pose_error(pose, reference)
+            rospy.loginfo("robotino.launch on the simulator: %.4f m / %.3f deg from the truth", xy, math.degrees(yaw))
+            self.assertLessEqual(xy, 0.1)
+            self.assertLessEqual(yaw, math.radians(2.0))
+            self.assertIsNone(launch.poll(), "robotino.launch exited")
+            self.assertTrue(sim.alive(), "the simulator died: " + sim.stderr()[-2000:])
+        finally:
+            stop(launch)
+            log.close()
+            sim.stop()
+            rospy.set_param("/use_sim_time", False)
+        self.assert_quiet(log_path)
 
 
 if __name__ == "__main__":

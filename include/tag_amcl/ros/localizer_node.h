@@ -68,12 +68,13 @@ class LocalizerNode {
                   geometry_msgs::Transform* mount);
   void resetAfterTimeJump();
   void applyStartupPose();
+  void logWaitingForPose();
   void publishEstimate(const ros::Time& stamp, bool particles_changed);
   void publishMapToOdom(const ros::Time& stamp);
   void publishStatus(const ros::Time& stamp);
   // save_pose_rate: the estimate to ~initial_pose_* (amcl) and ~saved_* (ours).
   void savePoseIfDue(const ros::Time& stamp, const Pose2& odom_pose);
-  void forgetSavedPose();
+  void forgetSavedPose(const std::string& why);
   // First scan after a restart: the saved pose carried by the odometry since it was saved.
   void resumeFromSavedPose(const ros::Time& stamp, const Pose2& odom_pose);
 

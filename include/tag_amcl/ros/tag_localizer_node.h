@@ -35,6 +35,7 @@ class TagLocalizerNode {
   void compressedImageReceived(const sensor_msgs::CompressedImageConstPtr& msg);
   void processFrame(const cv::Mat& gray, const std_msgs::Header& header, const ros::WallTime& started);
   bool cameraMount(const std_msgs::Header& header, Eigen::Isometry3d* camera_in_base);
+  void imageWithoutCameraInfo();
   void publishDetectionImage(const cv::Mat& gray, const std_msgs::Header& header,
                              const TagFrameResult& result);
 
@@ -43,6 +44,7 @@ class TagLocalizerNode {
   TagMap tag_map_;
   std::unique_ptr<TagFrameLocalizer> localizer_;  // created with the first camera_info
   sensor_msgs::CameraInfoConstPtr camera_info_;
+  ros::WallTime images_without_info_since_;  // zero once camera_info arrived
 
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
