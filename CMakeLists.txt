@@ -67,7 +67,8 @@ endforeach()
 # ---------------------------------------------------------------------------
 # Measurement plugins (pluginlib, base tag_amcl::MeasurementModel): ours in
 # src/plugins (plugins.xml), the API's example in test/plugins
-# (test/plugins/example_plugins.xml), both exported in package.xml.
+# (test/plugins/example_plugins.xml, built for the tests only), both exported
+# in the source package.xml; the installed package.xml exports ours alone.
 file(GLOB PLUGIN_SOURCES CONFIGURE_DEPENDS src/plugins/*.cpp)
 set(PLUGIN_LIBRARIES "")
 if(PLUGIN_SOURCES)
@@ -75,8 +76,10 @@ if(PLUGIN_SOURCES)
   target_link_libraries(tag_amcl_plugins tag_amcl_ros)
   list(APPEND PLUGIN_LIBRARIES tag_amcl_plugins)
 endif()
-add_library(tag_amcl_example_plugin test/plugins/example_measurement_model.cpp)
-target_link_libraries(tag_amcl_example_plugin tag_amcl_ros)
+if(CATKIN_ENABLE_TESTING)
+  add_library(tag_amcl_example_plugin test/plugins/example_measurement_model.cpp)
+  target_link_libraries(tag_amcl_example_plugin tag_amcl_ros)
+endif()
 
 # ---------------------------------------------------------------------------
 # Benchmarks (programs, not tests).
@@ -95,6 +98,15 @@ install(TARGETS tag_amcl_core tag_amcl_ros ${PLUGIN_LIBRARIES} ${PROGRAMS}
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config maps scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS nodes/tag_amcl_play_bag DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The installed package.xml (catkin_package() installs the source one first;
+# this replaces it) exports no test plugin: a production install must not
+# list a class whose library it does not hold.
+file(READ package.xml TAG_AMCL_PACKAGE_XML)
+string(REGEX REPLACE "[ \t]*<tag_amcl plugin=\"[^\"]*test/plugins/[^\"]*\"/>\n" ""
+       TAG_AMCL_INSTALLED_PACKAGE_XML "${TAG_AMCL_PACKAGE_XML}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/installed/package.xml "${TAG_AMCL_INSTALLED_PACKAGE_XML}")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/installed/package.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------
 # Tests: every test/unit/**/*_test.cpp is one gtest binary (no ROS master);

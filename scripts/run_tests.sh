@@ -14,6 +14,13 @@ if ! "$ROOT/scripts/build.sh" all tests; then
   echo "0 passed, 1 failed"
   exit 1
 fi
+# The install space, which test/tools/test_install_space.py runs from (seconds: nothing is compiled again).
+if ! "$ROOT/scripts/build.sh" install > "$WS/install.log" 2>&1; then
+  tail -20 "$WS/install.log"
+  echo "install failed"
+  echo "0 passed, 1 failed"
+  exit 1
+fi
 
 rm -rf "$RESULTS"
 mkdir -p "$RESULTS/tag_amcl"
