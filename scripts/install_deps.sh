@@ -1,14 +1,22 @@
 #!/usr/bin/env bash
 # Installs every system package tag_amcl needs to build, test and run its
-# demo on Debian 12 (ROS 1 from Debian's own packages). Idempotent: packages
-# already present are skipped, so a second run costs a dpkg query only.
-# Needs root (or sudo) for apt-get.
+# demo. Idempotent: packages already present are skipped, so a second run
+# costs a dpkg query only. Needs root (or sudo) for apt-get.
+#
+# Debian 12: ROS 1 from Debian's own packages (ROS_PACKAGES below).
+# A machine with ROS Noetic in /opt/ros/noetic (Ubuntu 20.04): package.xml's
+# keys through `rosdep install --from-paths . --ignore-src`, and apt-get for
+# the tools only (SYSTEM_PACKAGES); Debian's ROS packages are never installed
+# beside Noetic's. INSTALL_DEPS_DRY_RUN=1 prints the plan instead of running
+# it; TAG_AMCL_NOETIC_PREFIX names another Noetic prefix (tests).
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+NOETIC="${TAG_AMCL_NOETIC_PREFIX:-/opt/ros/noetic}"
+DRY_RUN="${INSTALL_DEPS_DRY_RUN:-0}"
 
-PACKAGES=(
-  # build and core ROS
-  build-essential cmake pkg-config
+# Debian's ROS 1 and the libraries package.xml names (rosdep's keys on Noetic).
+ROS_PACKAGES=(
   ros-core-dev catkin libroscpp-dev librosconsole-dev rosbash
   ros-message-generation ros-message-runtime python3-genmsg python3-gencpp python3-genpy
   libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev libtf2-sensor-msgs-dev
@@ -24,18 +32,41 @@ PACKAGES=(
   # math, images, config
   libeigen3-dev libopencv-dev libyaml-cpp-dev libapriltag-dev
   libcv-bridge-dev libimage-transport-dev image-transport-tools
-  # rviz config, panel plugin and its headless screenshot test
-  rviz librviz-dev qtbase5-dev xvfb imagemagick x11-utils
-  # bags, tests, tools
+  # rviz and its panel plugin
+  rviz librviz-dev qtbase5-dev
+  # bags, tests
   librosbag-dev python3-rosbag python3-rostest librostest-dev
   python3-rospy python3-roslaunch
-  libgtest-dev libgmock-dev googletest libbenchmark-dev
-  python3-matplotlib python3-numpy python3-scipy python3-yaml python3-pytest python3-pil
-  time
-  # fuzz harnesses (tools/fuzz_all.sh): clang with libFuzzer, ASan and UBSan
-  clang libfuzzer-14-dev libclang-rt-14-dev
+  libgtest-dev libgmock-dev googletest
+  python3-numpy python3-yaml python3-pil
 )
+# Tools that are no ROS package: the same on Debian and on a Noetic machine.
+SYSTEM_PACKAGES=(
+  build-essential cmake pkg-config time
+  # the headless rviz tests
+  xvfb imagemagick x11-utils
+  # benchmarks, experiments, the Python tool tests
+  libbenchmark-dev python3-matplotlib python3-scipy python3-pytest
+)
+# Fuzz harnesses (tools/fuzz_all.sh): clang with libFuzzer, ASan and UBSan (Debian 12's clang 14).
+FUZZ_PACKAGES=(clang libfuzzer-14-dev libclang-rt-14-dev)
 
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+run() {
+  if [ "$DRY_RUN" = 1 ]; then echo "install_deps: would run: $*"; else "$@"; fi
+}
+
+if [ -f "$NOETIC/setup.bash" ]; then
+  echo "install_deps: ROS Noetic at $NOETIC: package.xml through rosdep, no Debian ROS packages"
+  PACKAGES=("${SYSTEM_PACKAGES[@]}" python3-rosdep)
+  NOETIC_MODE=1
+else
+  PACKAGES=("${ROS_PACKAGES[@]}" "${SYSTEM_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}")
+  NOETIC_MODE=0
+fi
+
+if [ "$DRY_RUN" = 1 ]; then echo "install_deps: packages: ${PACKAGES[*]}"; fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   # dpkg-query prints "install ok installed" only for fully installed packages.
@@ -46,13 +77,26 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install_deps: all ${#PACKAGES[@]} packages present"
-  exit 0
+else
+  echo "install_deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  run $SUDO apt-get update -qq
+  run $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "install_deps: installing ${#missing[@]} missing packages: ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ "$NOETIC_MODE" = 1 ]; then
+  if [ "$DRY_RUN" != 1 ]; then
+    set +u
+    # shellcheck disable=SC1091
+    source "$NOETIC/setup.bash"
+    set -u
+  fi
+  if [ ! -d /etc/ros/rosdep/sources.list.d ]; then run $SUDO rosdep init; fi
+  if [ "$DRY_RUN" = 1 ] || ! rosdep check --from-paths "$ROOT" --ignore-src --rosdistro noetic >/dev/null 2>&1; then
+    run rosdep update --rosdistro noetic
+    run rosdep install --from-paths "$ROOT" --ignore-src --rosdistro noetic -y
+  else
+    echo "install_deps: rosdep: every package.xml key installed"
+  fi
+fi
 echo "install_deps: done"

@@ -1,0 +1,52 @@
+"""scripts/install_deps.sh's plan (INSTALL_DEPS_DRY_RUN=1: printed, not run):
+Debian's ROS 1 packages on Debian; on a machine with ROS Noetic, rosdep for
+package.xml's keys and apt-get for the tools only, never a Debian ROS
+package beside Noetic's."""
+
+import os
+import re
+import subprocess
+from pathlib import Path
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = REPO_ROOT / "scripts" / "install_deps.sh"
+# What Debian's ROS 1 packages are called (ros-core-dev, libroscpp-dev, python3-rospy, rviz, catkin, ...).
+DEBIAN_ROS = re.compile(r"^(ros-|catkin$|rviz$|librviz|python3-ros(?!dep)|python3-(tf2|std|geometry|nav|sensor|diagnostic)"
+                        r"|lib(ros|tf2|message-filters|angles|diagnostic|std-|geometry-msgs|nav-msgs|sensor-msgs"
+                        r"|visualization-msgs|cv-bridge|image-transport|rostest|apriltag)|pluginlib|image-transport"
+                        r"|python3-gen)")
+
+
+def plan(tmp_path, noetic):
+    env = dict(os.environ, INSTALL_DEPS_DRY_RUN="1")
+    prefix = tmp_path / "noetic"
+    if noetic:
+        prefix.mkdir()
+        (prefix / "setup.bash").write_text("")
+    env["TAG_AMCL_NOETIC_PREFIX"] = str(prefix)
+    result = subprocess.run(["bash", str(SCRIPT)], capture_output=True, text=True, env=env, timeout=60)
+    assert result.returncode == 0, result.stdout + result.stderr
+    packages = re.search(r"^install_deps: packages: (.*)$", result.stdout, re.MULTILINE)
+    assert packages, result.stdout
+    return packages.group(1).split(), result.stdout
+
+
+def test_debian_installs_debian_ros(tmp_path):
+    packages, output = plan(tmp_path, noetic=False)
+    assert "ros-core-dev" in packages and "libapriltag-dev" in packages
+    assert "rosdep install" not in output
+
+
+def test_noetic_uses_rosdep_and_no_debian_ros_package(tmp_path):
+    packages, output = plan(tmp_path, noetic=True)
+    ros = [p for p in packages if DEBIAN_ROS.search(p)]
+    assert not ros, "Debian ROS packages planned beside Noetic: %s" % ros
+    assert "xvfb" in packages and "python3-rosdep" in packages
+    assert re.search(r"would run: rosdep install --from-paths %s --ignore-src --rosdistro noetic -y"
+                     % re.escape(str(REPO_ROOT)), output), output
+
+
+def test_the_debian_ros_pattern_knows_the_debian_list(tmp_path):
+    # The check above can fail: on Debian most of the plan is Debian ROS.
+    packages, _ = plan(tmp_path, noetic=False)
+    assert len([p for p in packages if DEBIAN_ROS.search(p)]) >= 30
