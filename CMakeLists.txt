@@ -11,7 +11,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs diagnostic_msgs
   diagnostic_updater tf2 tf2_ros tf2_geometry_msgs tf2_msgs message_filters message_generation
-  rosgraph_msgs visualization_msgs image_transport cv_bridge pluginlib)
+  rosgraph_msgs visualization_msgs image_transport cv_bridge pluginlib dynamic_reconfigure)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(PkgConfig REQUIRED)
@@ -21,11 +21,14 @@ pkg_check_modules(APRILTAG REQUIRED apriltag)
 file(GLOB MESSAGE_FILES RELATIVE ${PROJECT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
 add_message_files(FILES ${MESSAGE_FILES})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+# tag_amcl_node's live parameters (rqt_reconfigure): tag_amcl/TagAmclConfig.h.
+generate_dynamic_reconfigure_options(cfg/TagAmcl.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES tag_amcl_core tag_amcl_ros
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs message_runtime pluginlib
+                 dynamic_reconfigure
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------
@@ -51,7 +54,7 @@ file(GLOB ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
 add_library(tag_amcl_ros ${ROS_SOURCES})
 target_include_directories(tag_amcl_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(tag_amcl_ros tag_amcl_core ${catkin_LIBRARIES})
-add_dependencies(tag_amcl_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+add_dependencies(tag_amcl_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 # Every src/nodes/<program>_main.cpp is one program.
 file(GLOB NODE_MAINS CONFIGURE_DEPENDS src/nodes/*_main.cpp)

@@ -34,6 +34,7 @@
   <depend>image_transport</depend>
   <depend>cv_bridge</depend>
   <depend>pluginlib</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>

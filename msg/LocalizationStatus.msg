@@ -20,6 +20,7 @@ uint64 update_count     # filter updates since start
 string reason           # why the state last changed ("seeded from tags", "particle spread ...", ...)
 float64 scan_fit        # fraction of the scored beams that fit the map at the estimate (last update)
 float64 scan_conflict   # fraction of the beams reaching the map that pass through mapped walls (kidnap evidence)
+uint32 scored_beams     # beams the laser model scored at the last filter update (laser_max_beams of the valid readings)
 float64 scan_support    # fraction of the scored beams that reach the map (1 - share ending short: clutter)
 bool recovery_active    # recovery hypotheses are searching beside the tracked set (KIDNAPPED)
 uint32 inconsistent_seeds  # tag seeds in a row that disagreed with the estimate

@@ -22,6 +22,7 @@ ROS_PACKAGES=(
   libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev libtf2-sensor-msgs-dev
   libmessage-filters-dev libangles-dev pluginlib-dev
   libdiagnostic-updater-dev
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   # messages
   ros-std-msgs ros-geometry-msgs ros-nav-msgs ros-sensor-msgs ros-visualization-msgs
   libstd-srvs-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libros-rosgraph-msgs-dev

@@ -52,6 +52,16 @@ std::vector<std::string> ValidateKidnapRecoveryParams(const KidnapRecoveryParams
 KidnapRecovery::KidnapRecovery(const KidnapRecoveryParams& params, const OccupancyMap& map, uint64_t seed)
     : params_(params), map_(map), rng_(seed) {}
 
+void KidnapRecovery::setParams(const KidnapRecoveryParams& params) {
+  params_ = params;
+  if (filter_) {  // its free space stays; the bounds apply from its next resampling
+    ParticleFilterParams p = filter_->params();
+    p.min_particles = params_.min_particles;
+    p.max_particles = params_.particles;
+    filter_->setParams(p);
+  }
+}
+
 KidnapRecovery::~KidnapRecovery() = default;
 
 Pose2 KidnapRecovery::localSample(const Pose2& around) {

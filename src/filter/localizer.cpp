@@ -85,6 +85,24 @@ void Localizer::setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covaria
   transition_reason_ = "pose given";
 }
 
+void Localizer::reconfigure(const LocalizerParams& requested) {
+  LocalizerParams next = Validated(requested);
+  next.random_seed = params_.random_seed;
+  next.filter.bin_size = params_.filter.bin_size;
+  if (next.laser.likelihood_max_dist != params_.laser.likelihood_max_dist) {
+    field_ = LikelihoodField(*map_, next.laser.likelihood_max_dist);
+  }
+  motion_model_ = CreateMotionModel(next.motion);
+  sensor_model_ = CreateSensorModel(next.laser, *map_, field_);
+  beam_selection_ = next.laser.beams;
+  beam_selection_.keep_max_range = sensor_model_->usesMaxRangeReadings();
+  filter_.setParams(next.filter);
+  kidnap_monitor_.setParams(next.kidnap);
+  recovery_.setParams(next.recovery);
+  next.camera_time_offset_estimator = params_.camera_time_offset_estimator;  // its samples stay valid
+  params_ = next;
+}
+
 bool Localizer::globalLocalization() {
   if (!filter_.initUniform()) return false;
   has_odom_reference_ = false;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/map/map_loader.h"
+#include "tag_amcl/ros/config_values.h"
 #include "tag_amcl/ros/message_checks.h"
 #include "tag_amcl/ros/msg_conversion.h"
 #include "tag_amcl/ros/node_constants.h"
@@ -47,6 +48,7 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   std::vector<std::string> errors;
   params_ = LoadLocalizerNodeParams(&reader, &errors);
   if (!errors.empty()) throw std::runtime_error("invalid parameters: " + JoinErrors(errors));
+  param_values_ = reader.values();
   params_.global_frame_id = StripSlash(params_.global_frame_id);
   params_.odom_frame_id = StripSlash(params_.odom_frame_id);
   params_.base_frame_id = StripSlash(params_.base_frame_id);
@@ -144,6 +146,91 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   // Wall-clock timer: it must keep running when simulated time jumps back.
   clock_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.1), &LocalizerNode::watchClock, this);
   last_clock_ = ros::Time::now();
+  startReconfigureServer();
+}
+
+void LocalizerNode::startReconfigureServer() {
+  // The server starts from the parameter server, clamped into the cfg's
+  // ranges; the node runs on what it loaded, and says where the two differ.
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<TagAmclConfig>>(reconfigure_mutex_, private_nh_);
+  dynamic_reconfigure::Config layout;
+  TagAmclConfig::__getDefault__().__toMessage__(layout);
+  dynamic_reconfigure::Config loaded_message = ConfigMessageFrom(param_values_, layout);
+  config_.__fromMessage__(loaded_message);
+  TagAmclConfig clamped = config_;
+  clamped.__clamp__();
+  dynamic_reconfigure::Config clamped_message;
+  clamped.__toMessage__(clamped_message);
+  for (const std::string& change : ChangedValues(ConfigMessageValues(loaded_message), ConfigMessageValues(clamped_message))) {
+    ROS_WARN("tag_amcl: %s: outside dynamic_reconfigure's range; the node uses the loaded value, and a live "
+             "change of any parameter clamps it",
+             change.c_str());
+  }
+  reconfigure_server_->setCallback([this](TagAmclConfig& config, uint32_t level) { reconfigured(config, level); });
+  reconfigure_started_ = true;
+}
+
+void LocalizerNode::reconfigured(TagAmclConfig& config, uint32_t) {
+  if (!reconfigure_started_) {  // the server's first call: show the values in use
+    config = config_;
+    return;
+  }
+  if (config.restore_defaults) {  // amcl's button
+    config = TagAmclConfig::__getDefault__();
+    config.restore_defaults = false;
+  }
+  dynamic_reconfigure::Config message;
+  config.__toMessage__(message);
+  ValueParamReader reader(Overlay(param_values_, message), "dynamic_reconfigure");
+  std::vector<std::string> errors;
+  LocalizerNodeParams next = LoadLocalizerNodeParams(&reader, &errors);
+  if (errors.empty() && localizer_) {
+    try {
+      localizer_->reconfigure(next.localizer);
+    } catch (const std::exception& e) {
+      errors.push_back(e.what());
+    }
+  }
+  if (!errors.empty()) {
+    ROS_WARN("tag_amcl: reconfiguration refused, the values in use are kept: %s", JoinErrors(errors).c_str());
+    config = config_;
+    return;
+  }
+  const std::vector<std::string> changes = ChangedValues(param_values_, ConfigMessageValues(message));
+  param_values_ = reader.values();
+  config_ = config;
+  if (changes.empty()) return;
+  params_.localizer = localizer_ ? localizer_->params() : next.localizer;
+  params_.transform_tolerance = next.transform_tolerance;
+  params_.tf_broadcast = next.tf_broadcast;
+  params_.gui_publish_rate = next.gui_publish_rate;
+  params_.first_map_only = next.first_map_only;
+  params_.use_map_topic = next.use_map_topic;  // read at start only
+  if (next.save_pose_rate != params_.save_pose_rate) {
+    params_.save_pose_rate = next.save_pose_rate;
+    if (params_.save_pose_rate > 0.0 && !pose_saver_) pose_saver_ = std::make_unique<PoseSaver>(private_nh_);
+    if (params_.save_pose_rate <= 0.0) pose_saver_.reset();
+  }
+  const std::string global = StripSlash(next.global_frame_id), odom = StripSlash(next.odom_frame_id),
+                    base = StripSlash(next.base_frame_id);
+  if (global != params_.global_frame_id || odom != params_.odom_frame_id || base != params_.base_frame_id) {
+    params_.global_frame_id = global;
+    params_.odom_frame_id = odom;
+    params_.base_frame_id = base;
+    laser_mounts_.clear();
+    ScanQueue::Params queue_params;
+    queue_params.target_frame = params_.odom_frame_id;
+    queue_params.timeout = params_.scan_tf_timeout;
+    scan_queue_ = std::make_unique<ScanQueue>(queue_params);  // waiting scans were for the old frames
+  }
+  std::string all;
+  for (const std::string& c : changes) all += (all.empty() ? "" : ", ") + c;
+  ROS_INFO("tag_amcl: reconfigured (%s); the particle set and the state %s are kept%s", all.c_str(),
+           ToString(localizer_ ? localizer_->state() : LocalizationState::kUninitialized).c_str(),
+           std::any_of(changes.begin(), changes.end(),
+                       [](const std::string& c) { return c.rfind("use_map_topic:", 0) == 0; })
+               ? "; use_map_topic takes effect at the next start"
+               : "");
 }
 
 LocalizerNode::~LocalizerNode() = default;
@@ -404,7 +491,10 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   if (pending_seed_) submitPendingSeed();
   const ScanUpdate update = localizer_->processScan(odom_pose, scan);
   if (update.seed_applied) reportSeedOutcome(update);
-  if (update.filter_updated) last_consistency_ = update.consistency;
+  if (update.filter_updated) {
+    last_consistency_ = update.consistency;
+    last_scored_beams_ = update.used_beams;
+  }
   if (update.expanded) {
     ROS_INFO("tag_amcl: %s (%zu particles)", localizer_->transitionReason().c_str(), localizer_->particles().size());
   }
@@ -494,6 +584,7 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   status.scan_fit = last_consistency_.fitFraction();
   status.scan_conflict = last_consistency_.conflict();
   status.scan_support = last_consistency_.support();
+  status.scored_beams = static_cast<uint32_t>(std::max(last_scored_beams_, 0));
   status.recovery_active = localizer_->recovery().active();
   status.inconsistent_seeds = static_cast<uint32_t>(localizer_->inconsistentSeedsInRow());
   const CameraTimeOffsetEstimator& offset = localizer_->cameraTimeOffsetEstimator();

@@ -14,34 +14,34 @@ void ParamReader::typeError(const std::string& key, const char* type) {
 
 bool ParamReader::get(const std::string& key, double* value) {
   asked_.insert(key);
-  if (!hasKey(key)) return false;
-  if (readDouble(key, value)) return true;
+  if (!hasKey(key)) return finish(key, value, false);
+  if (readDouble(key, value)) return finish(key, value, true);
   typeError(key, "a number");
-  return false;
+  return finish(key, value, false);
 }
 
 bool ParamReader::get(const std::string& key, int* value) {
   asked_.insert(key);
-  if (!hasKey(key)) return false;
-  if (readInt(key, value)) return true;
+  if (!hasKey(key)) return finish(key, value, false);
+  if (readInt(key, value)) return finish(key, value, true);
   typeError(key, "an integer");
-  return false;
+  return finish(key, value, false);
 }
 
 bool ParamReader::get(const std::string& key, bool* value) {
   asked_.insert(key);
-  if (!hasKey(key)) return false;
-  if (readBool(key, value)) return true;
+  if (!hasKey(key)) return finish(key, value, false);
+  if (readBool(key, value)) return finish(key, value, true);
   typeError(key, "true or false");
-  return false;
+  return finish(key, value, false);
 }
 
 bool ParamReader::get(const std::string& key, std::string* value) {
   asked_.insert(key);
-  if (!hasKey(key)) return false;
-  if (readString(key, value)) return true;
+  if (!hasKey(key)) return finish(key, value, false);
+  if (readString(key, value)) return finish(key, value, true);
   typeError(key, "a string");
-  return false;
+  return finish(key, value, false);
 }
 
 std::vector<std::string> ParamReader::unusedKeys() const {
@@ -50,6 +50,45 @@ std::vector<std::string> ParamReader::unusedKeys() const {
     if (!asked_.count(key)) unused.push_back(key);
   }
   return unused;
+}
+
+// --- values in memory --------------------------------------------------------
+
+bool ValueParamReader::readDouble(const std::string& key, double* value) const {
+  const ParamValue& v = values_in_.at(key);
+  if (const double* d = std::get_if<double>(&v)) {
+    *value = *d;
+    return true;
+  }
+  if (const int* i = std::get_if<int>(&v)) {
+    *value = *i;
+    return true;
+  }
+  return false;
+}
+
+bool ValueParamReader::readInt(const std::string& key, int* value) const {
+  const int* i = std::get_if<int>(&values_in_.at(key));
+  if (i) *value = *i;
+  return i != nullptr;
+}
+
+bool ValueParamReader::readBool(const std::string& key, bool* value) const {
+  const bool* b = std::get_if<bool>(&values_in_.at(key));
+  if (b) *value = *b;
+  return b != nullptr;
+}
+
+bool ValueParamReader::readString(const std::string& key, std::string* value) const {
+  const std::string* text = std::get_if<std::string>(&values_in_.at(key));
+  if (text) *value = *text;
+  return text != nullptr;
+}
+
+std::vector<std::string> ValueParamReader::allKeys() const {
+  std::vector<std::string> keys;
+  for (const auto& entry : values_in_) keys.push_back(entry.first);
+  return keys;
 }
 
 // --- YAML -------------------------------------------------------------------

@@ -97,6 +97,8 @@ class KidnapMonitor {
   }
   const std::string& reason() const { return reason_; }
   const KidnapMonitorParams& params() const { return params_; }
+  // New thresholds; the evidence collected so far stays.
+  void setParams(const KidnapMonitorParams& params) { params_ = params; }
 
  private:
   bool reached(const Persistence& p) const {

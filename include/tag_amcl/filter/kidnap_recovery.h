@@ -58,6 +58,8 @@ class KidnapRecovery {
   ~KidnapRecovery();
 
   bool enabled() const { return params_.particles > 0; }
+  // New parameters, a search under way included.
+  void setParams(const KidnapRecoveryParams& params);
   bool active() const { return active_; }
   // Draws the hypotheses around `tracked` and over free space (local_only:
   // around `tracked` alone, the local expansion).
@@ -84,7 +86,7 @@ class KidnapRecovery {
  private:
   Pose2 localSample(const Pose2& around);
 
-  const KidnapRecoveryParams params_;
+  KidnapRecoveryParams params_;
   const OccupancyMap& map_;
   Rng rng_;
   std::unique_ptr<ParticleFilter> filter_;  // built on the first kidnap

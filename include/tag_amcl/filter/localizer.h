@@ -87,6 +87,13 @@ class Localizer {
   void requestNoMotionUpdate() { force_update_ = true; }
   // Back to UNINITIALIZED (e.g. time jumped backwards).
   void reset();
+  // New parameters (live reconfiguration) that keep the particle set, the
+  // state and the estimate: the motion and sensor models are rebuilt (the
+  // likelihood field only when its distance changed), the filter, kidnap
+  // monitor and recovery take their new bounds from the next update on.
+  // random_seed and the particle filter's bin size stay as they were.
+  // Throws std::invalid_argument with the validation messages.
+  void reconfigure(const LocalizerParams& params);
 
   // Queues a tag seed (replacing one still queued); the next processScan
   // moves it through odometry from its image stamp to the scan's odometry
@@ -159,7 +166,7 @@ class Localizer {
   void adoptRecoverySet();
   void reweightBySeed(const Pose2& seed, const Eigen::Matrix3d& covariance);
 
-  const LocalizerParams params_;
+  LocalizerParams params_;
   std::shared_ptr<const OccupancyMap> map_;
   Rng rng_;
   LikelihoodField field_;

@@ -71,12 +71,19 @@ class ParticleFilter {
   double wFast() const { return w_fast_; }
   void resetRecovery() { w_slow_ = w_fast_ = 0.0; }
   const ParticleFilterParams& params() const { return params_; }
+  // New bounds and rates from the next update on; the particles stay. The
+  // bin size is fixed at construction (bins would have to be rebuilt).
+  void setParams(const ParticleFilterParams& params) {
+    const BinSize bin_size = params_.bin_size;
+    params_ = params;
+    params_.bin_size = bin_size;
+  }
   bool hasFreeSpace() const { return free_space_.size() > 0; }
   // One pose uniform over the free cells (requires hasFreeSpace()).
   Pose2 sampleFreeSpace() { return free_space_.sample(rng_); }
 
  private:
-  const ParticleFilterParams params_;
+  ParticleFilterParams params_;
   Rng* rng_;
   FreeSpaceSampler free_space_;
   ParticleSet particles_;

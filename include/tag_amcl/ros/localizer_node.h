@@ -3,7 +3,9 @@
 // arrives), odometry from tf, initial poses, tag seeds and services in; pose, particles, map -> odom tf,
 // status and diagnostics out. All localization happens in tag_amcl::Localizer.
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
 #include <pluginlib/class_loader.hpp>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/GetMap.h>
@@ -16,6 +18,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
+#include <tag_amcl/TagAmclConfig.h>
 
 #include <map>
 #include <memory>
@@ -62,6 +65,10 @@ class LocalizerNode {
   bool reseedService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response&);
   void watchClock(const ros::SteadyTimerEvent&);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  // dynamic_reconfigure: the new values through the loader's validation;
+  // refused ones are put back into `config` (the server then shows them).
+  void reconfigured(TagAmclConfig& config, uint32_t level);
+  void startReconfigureServer();
 
   bool lookupOdomPose(const ros::Time& stamp, Pose2* odom_pose, std::string* error);
   bool laserMount(const std::string& laser_frame, const ros::Time& stamp,
@@ -112,6 +119,11 @@ class LocalizerNode {
   LocalizationState last_state_ = LocalizationState::kUninitialized;
   uint64_t scans_processed_ = 0;
   std::unique_ptr<PoseSaver> pose_saver_;  // save_pose_rate > 0
+  ParamValues param_values_;  // every parameter as loaded, then as reconfigured
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<TagAmclConfig>> reconfigure_server_;
+  TagAmclConfig config_;  // the values in use, as rqt_reconfigure shows them
+  bool reconfigure_started_ = false;
   ros::WallTime last_pose_save_;
   bool pose_saved_ = false;       // ~initial_pose_* hold a pose this node saved
   bool resume_pending_ = false;   // started from a saved pose; carry it forward at the first scan
@@ -121,6 +133,7 @@ class LocalizerNode {
   ros::Time last_seed_stamp_;  // image stamp of the last seed handed to the localizer
   uint64_t seeds_received_ = 0;
   ScanConsistency last_consistency_;  // of the last filter update
+  int last_scored_beams_ = 0;         // of the last filter update
 };
 
 }  // namespace tag_amcl

@@ -11,9 +11,13 @@
 #include <map>
 #include <set>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace tag_amcl {
+
+using ParamValue = std::variant<bool, int, double, std::string>;
+using ParamValues = std::map<std::string, ParamValue>;
 
 class ParamReader {
  public:
@@ -27,6 +31,9 @@ class ParamReader {
   bool has(const std::string& key) const { return hasKey(key); }
 
   const std::vector<std::string>& errors() const { return errors_; }
+  // Every key asked for, with the value the caller ended with (read, or the
+  // default it passed in): the complete parameter state of a load.
+  const ParamValues& values() const { return values_; }
   // Keys present in the source that no get() asked for.
   std::vector<std::string> unusedKeys() const;
   // Where the values come from, for messages ("parameter", "file x.yaml").
@@ -44,8 +51,34 @@ class ParamReader {
 
  private:
   void typeError(const std::string& key, const char* type);
+  template <typename T>
+  bool finish(const std::string& key, const T* value, bool read) {
+    values_[key] = *value;
+    return read;
+  }
   std::set<std::string> asked_;
   std::vector<std::string> errors_;
+  ParamValues values_;
+};
+
+// Keys and values held in memory: a parameter state (values() of an earlier
+// load) with some values changed, e.g. by dynamic_reconfigure.
+class ValueParamReader : public ParamReader {
+ public:
+  ValueParamReader(ParamValues values, std::string source) : values_in_(std::move(values)), source_(std::move(source)) {}
+  std::string sourceName() const override { return source_; }
+
+ protected:
+  bool hasKey(const std::string& key) const override { return values_in_.count(key) > 0; }
+  bool readDouble(const std::string& key, double* value) const override;
+  bool readInt(const std::string& key, int* value) const override;
+  bool readBool(const std::string& key, bool* value) const override;
+  bool readString(const std::string& key, std::string* value) const override;
+  std::vector<std::string> allKeys() const override;
+
+ private:
+  ParamValues values_in_;
+  std::string source_;
 };
 
 // Keys of a flat YAML mapping (amcl-style parameter file).

@@ -256,6 +256,50 @@ TEST_F(LocalizerTest, EstimateAndMapToOdom) {
   EXPECT_GT(localizer.covariance()(0, 0), 0.0);
 }
 
+TEST_F(LocalizerTest, ReconfigureKeepsTheSetTheStateAndTheEstimate) {
+  UUT localizer(params_, map_);
+  localizer.setPose(truth_, Tight());
+  ASSERT_TRUE(localizer.processScan(truth_, scanAt(truth_)).filter_updated);
+  const std::vector<Pose2> before = [&] {
+    std::vector<Pose2> poses;
+    for (size_t i = 0; i < localizer.particles().size(); ++i) poses.push_back(localizer.particles().pose(i));
+    return poses;
+  }();
+  const Pose2 estimate = localizer.estimate();
+  LocalizerParams next = params_;
+  next.laser.beams.max_beams = 12;
+  next.laser.likelihood_max_dist = 1.0;
+  next.laser.type = LaserModelType::kLikelihoodFieldProb;
+  next.motion.type = MotionModelType::kOmniCorrected;
+  next.filter.max_particles = 200;
+  next.kidnap.max_scan_conflict = 0.5;
+  next.random_seed = 99;  // not reconfigurable: stays
+  localizer.reconfigure(next);
+  EXPECT_EQ(localizer.state(), LocalizationState::kTracking);
+  ASSERT_EQ(localizer.particles().size(), before.size());
+  for (size_t i = 0; i < before.size(); ++i) ASSERT_TRUE(PoseNear(localizer.particles().pose(i), before[i], 0.0));
+  EXPECT_TRUE(PoseNear(localizer.estimate(), estimate, 0.0));
+  EXPECT_DOUBLE_EQ(localizer.likelihoodField().maxDistance(), 1.0);
+  EXPECT_EQ(localizer.params().random_seed, 1u);
+  EXPECT_EQ(localizer.params().kidnap.max_scan_conflict, 0.5);
+  // The next update scores the new number of beams and resamples to the new ceiling.
+  const Pose2 moved = truth_ * Pose2(0.3, 0.0, 0.0);
+  const ScanUpdate u = localizer.processScan(moved, scanAt(moved));
+  ASSERT_TRUE(u.filter_updated);
+  EXPECT_EQ(u.used_beams, 12);
+  localizer.processScan(moved * Pose2(0.3, 0.0, 0.0), scanAt(moved * Pose2(0.3, 0.0, 0.0)));
+  EXPECT_LE(localizer.particles().size(), 200u);
+  EXPECT_EQ(localizer.state(), LocalizationState::kTracking);
+}
+
+TEST_F(LocalizerTest, ReconfigureRefusesBadParametersAndKeepsTheOldOnes) {
+  UUT localizer(params_, map_);
+  LocalizerParams bad = params_;
+  bad.filter.min_particles = 900;
+  EXPECT_THROW(localizer.reconfigure(bad), std::invalid_argument);
+  EXPECT_EQ(localizer.params().filter.min_particles, params_.filter.min_particles);
+}
+
 TEST_F(LocalizerTest, ResetGoesBackToUninitialized) {
   UUT localizer(params_, map_);
   localizer.setPose(truth_, Tight());
