@@ -54,6 +54,18 @@ std::vector<std::string> ParamReader::unusedKeys() const {
 
 // --- values in memory --------------------------------------------------------
 
+std::string ParamValuesYaml(const std::string& title, const ParamValues& values) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(15);
+  out << YAML::BeginMap << YAML::Key << title << YAML::Value << YAML::BeginMap;
+  for (const auto& entry : values) {
+    out << YAML::Key << entry.first << YAML::Value;
+    std::visit([&out](const auto& v) { out << v; }, entry.second);
+  }
+  out << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
 bool ValueParamReader::readDouble(const std::string& key, double* value) const {
   const ParamValue& v = values_in_.at(key);
   if (const double* d = std::get_if<double>(&v)) {

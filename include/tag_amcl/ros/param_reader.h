@@ -61,6 +61,9 @@ class ParamReader {
   ParamValues values_;
 };
 
+// `values` as a YAML mapping under `title` (--defaults of the nodes).
+std::string ParamValuesYaml(const std::string& title, const ParamValues& values);
+
 // Keys and values held in memory: a parameter state (values() of an earlier
 // load) with some values changed, e.g. by dynamic_reconfigure.
 class ValueParamReader : public ParamReader {
