@@ -86,12 +86,17 @@ endif()
 
 # ---------------------------------------------------------------------------
 # Benchmarks (programs, not tests).
-# Every benchmarks/<name>_bench.cpp is one program linked to the core.
+# Every benchmarks/<name>_bench.cpp is one program linked to the core (the
+# ROS shells' too for what the nodes publish: scan_fit_cloud_bench).
 file(GLOB BENCHMARK_SOURCES CONFIGURE_DEPENDS benchmarks/*_bench.cpp)
 foreach(bench_source ${BENCHMARK_SOURCES})
   get_filename_component(bench_name ${bench_source} NAME_WE)
   add_executable(${bench_name} ${bench_source})
-  target_link_libraries(${bench_name} tag_amcl_core)
+  if(bench_name STREQUAL "scan_fit_cloud_bench")
+    target_link_libraries(${bench_name} tag_amcl_ros)
+  else()
+    target_link_libraries(${bench_name} tag_amcl_core)
+  endif()
 endforeach()
 
 install(TARGETS tag_amcl_core tag_amcl_ros ${PLUGIN_LIBRARIES} ${PROGRAMS}

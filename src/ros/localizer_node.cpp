@@ -13,6 +13,7 @@
 #include "tag_amcl/ros/msg_conversion.h"
 #include "tag_amcl/ros/node_constants.h"
 #include "tag_amcl/ros/param_reader.h"
+#include "tag_amcl/ros/scan_fit_cloud.h"
 
 namespace tag_amcl {
 namespace {
@@ -95,6 +96,7 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   pose_publisher_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>(kPoseTopic, 2, true);
   particle_publisher_ = nh_.advertise<geometry_msgs::PoseArray>(kParticleCloudTopic, 2, true);
   status_publisher_ = private_nh_.advertise<tag_amcl::LocalizationStatus>(kStatusTopic, 10, true);
+  scan_fit_publisher_ = private_nh_.advertise<sensor_msgs::PointCloud2>(kScanFitTopic, 2);
 
   if (!params_.map_file.empty()) {
     std::shared_ptr<OccupancyMap> map;
@@ -511,6 +513,11 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   if (update.filter_updated && localizer_->hasEstimate()) {
     publishEstimate(stamp, true);
     savePoseIfDue(stamp, odom_pose);
+    // Only while someone looks: no cost otherwise.
+    if (scan_fit_publisher_.getNumSubscribers() > 0) {
+      scan_fit_publisher_.publish(ScanFitCloud(scan, localizer_->estimate(), localizer_->likelihoodField(),
+                                               params_.global_frame_id, stamp));
+    }
   }
   if (localizer_->hasEstimate()) publishMapToOdom(stamp);
   if (update.filter_updated || localizer_->state() != last_state_) publishStatus(stamp);

@@ -19,8 +19,10 @@ in the test results directory (path printed).
   30  rviz's stdout/stderr hold no plugin or display loading failure and no
       [ERROR] message except the one known software-GL shader message
   40  the screenshot is a picture of the system: not blank, the scan drawn
-      (its flat colour), the particles (their colour), the map's free space,
-      and the panel's state label in the TRACKING colour
+      (its flat colour), the scan-fit cloud in its fitting colour (yellow-
+      green: the endpoints at the estimate lie on the map's walls), the particles
+      (their colour), the map's free space, and the panel's state label in
+      the TRACKING colour
   50  a click (XTest) on the panel's "Re-seed from tags" button makes
       tag_amcl_node serve ~reseed_from_tags, the panel shows the service's
       reply (green text below the buttons; red would be a failure), and rviz
@@ -55,7 +57,7 @@ SCREEN = (1280, 800)
 FIRST_DISPLAY = 97
 
 # Every topic of config/rviz/tag_amcl.rviz (/tag_amcl/status: the panel's).
-CONFIG_TOPICS = ["/map", "/particlecloud", "/amcl_pose", "/scan", "/tag_seed",
+CONFIG_TOPICS = ["/map", "/particlecloud", "/amcl_pose", "/scan", "/tag_amcl/scan_fit", "/tag_seed",
                  "/tag_localizer/markers", "/tag_localizer/image_detections",
                  "/tag_amcl/status", "/tf"]
 
@@ -123,6 +125,13 @@ def pixels_near(image, rgb, tolerance=COLOUR_TOLERANCE):
     return int((np.abs(image - np.array(rgb)).max(axis=2) <= tolerance).sum())
 
 
+def fitting_pixels(image):
+    """Pixels of the scan-fit cloud's colour scale near its fitting end (180, 255, 0):
+    no other display, marker or the detection image draws with it."""
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    return int(((r > 140) & (r < 220) & (g > 225) & (b < 60)).sum())
+
+
 def picture_problems(image):
     """What the screenshot lacks, as readable lines (empty: it shows the system)."""
     problems = []
@@ -134,6 +143,8 @@ def picture_problems(image):
         "particles": (pixels_near(image, PARTICLE_RGB), 5),
         "map free space": (pixels_near(image, FREE_SPACE_RGB, 6), image.shape[0] * image.shape[1] // 20),
         "panel state TRACKING": (pixels_near(image, TRACKING_RGB), 100),
+        # ~scan_fit coloured by distance to the map: yellow-green where the endpoints fit.
+        "scan-fit cloud (fitting endpoints)": (fitting_pixels(image), 200),
     }
     for what, (count, minimum) in counts.items():
         if count < minimum:

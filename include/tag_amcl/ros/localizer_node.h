@@ -101,7 +101,7 @@ class LocalizerNode {
   std::unique_ptr<ScanQueue> scan_queue_;
   ros::SteadyTimer scan_poll_timer_;  // runs only while scans wait for tf
   ros::Subscriber scan_subscriber_, initial_pose_subscriber_, map_subscriber_, tag_seed_subscriber_;
-  ros::Publisher pose_publisher_, particle_publisher_, status_publisher_;
+  ros::Publisher pose_publisher_, particle_publisher_, status_publisher_, scan_fit_publisher_;
   ros::Publisher map_publisher_, map_metadata_publisher_;
   ros::ServiceServer global_localization_server_, nomotion_server_, reseed_server_, set_map_server_;
   ros::SteadyTimer clock_timer_;

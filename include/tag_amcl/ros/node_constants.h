@@ -17,6 +17,7 @@ constexpr char kStaticMapService[] = "static_map";  // asked when use_map_topic 
 // Ours.
 constexpr char kTagSeedTopic[] = "tag_seed";
 constexpr char kReseedService[] = "reseed_from_tags";  // private: ~reseed_from_tags
+constexpr char kScanFitTopic[] = "scan_fit";  // private: ~scan_fit (PointCloud2, only while subscribed)
 
 // Messages stamped further ahead of the clock than this are refused (s): more
 // than any clock skew between a sensor's computer and ours.
