@@ -27,10 +27,9 @@ with use_map_topic false and save_pose_rate 5 Hz. The steps run in order:
 import math
 import os
 import re
-import shutil
 import sys
 import tempfile
-import unittest
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
@@ -70,7 +69,7 @@ def node_params(start_pose):
     }
 
 
-class AmclConveniencesTest(unittest.TestCase):
+class AmclConveniencesTest(support.SimNodeTestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="tag_amcl_conveniences_")
@@ -80,23 +79,13 @@ class AmclConveniencesTest(unittest.TestCase):
         cls.poses = support.TopicLog("/amcl_pose", PoseWithCovarianceStamped)
         cls.map_requests = 0
         cls.static_map = None
+        # Standing at the start pose until the node has its map and initial pose
+        # (test_10): under load the map can come seconds after the start.
         cls.sim = support.SimRobot(cls.world, speed=2.0)
-        cls.sim.set(moving=True)
         cls.sim.start()
         cls.node = support.NodeProcess(NODE, node_params(cls.sim.start_pose), log_dir=cls.tmp)
 
-    @classmethod
-    def tearDownClass(cls):
-        cls.sim.stop()
-        code = cls.node.stop()
-        print("tag_amcl_node exit code %s; logs in %s" % (code, cls.tmp))
-        if code == 0:
-            shutil.rmtree(cls.tmp, ignore_errors=True)
-
     # Helpers ----------------------------------------------------------------------------
-    def assert_alive(self):
-        self.assertTrue(self.node.alive(), "tag_amcl_node died: %s" % self.node.stderr()[-2000:])
-
     def wait_log(self, pattern, timeout=20.0):
         """A line of the node's output (not /rosout: a node's first lines go out before
         anyone is connected to its /rosout publisher)."""
@@ -137,42 +126,50 @@ class AmclConveniencesTest(unittest.TestCase):
         self.assertIsNone(self.poses.last(), "a pose before any map")
         type(self).static_map = rospy.Service("/static_map", GetMap, self.serve_static_map)
         self.assertTrue(self.wait_log(r"received a \d+x\d+ map .* from /static_map", timeout=20.0))
+        self.assertTrue(self.wait_log(r"state UNINITIALIZED -> TRACKING", timeout=20.0))
+        self.sim.set(moving=True)
         self.assertIsNotNone(self.wait_tracking_near(), "not TRACKING near the truth in the static_map map")
         self.assertEqual(self.map_requests, 1, "static_map is asked once, as amcl does")
         self.assert_alive()
 
     # 20 ---------------------------------------------------------------------------------
     def test_20_save_pose_rate_stores_the_estimate(self):
-        start = self.poses.count()
         # Two saves apart: the node writes at SAVE_RATE while tracking.
         ok = support.wait_until(lambda: rospy.has_param("/%s/saved_pose_stamp" % NODE), 10.0)
         self.assertTrue(ok, "nothing saved after 10 s of tracking")
         first = self.param("saved_pose_stamp")
         self.assertTrue(support.wait_until(lambda: self.param("saved_pose_stamp") != first, 10.0),
                         "the saved pose is not renewed")
-        stamps = {support.stamp_key(m.header.stamp): m for m in self.poses.since(0)}
-        # The amcl keys are written after the others: wait for a consistent read.
-        def consistent():
-            stamp = self.param("saved_pose_stamp")
-            pose = stamps.get(support.stamp_key(rospy.Time.from_sec(stamp)))
-            return pose is not None and abs(self.param("initial_pose_x") - pose.pose.pose.position.x) < 1e-9
-        for _ in range(50):
-            stamps.update({support.stamp_key(m.header.stamp): m for m in self.poses.since(start)})
-            if consistent():
+        # The node writes the keys one by one (the amcl keys last), so a read can
+        # fall between two saves: take the whole namespace in one call and retry
+        # until it is one save, all of its keys those of one published amcl_pose.
+        def matches(saved, msg):
+            p, c = msg.pose.pose, msg.pose.covariance
+            return all(abs(a - b) < 1e-9 for a, b in (
+                (saved["initial_pose_x"], p.position.x), (saved["initial_pose_y"], p.position.y),
+                (saved["initial_cov_xx"], c[0]), (saved["initial_cov_yy"], c[7]),
+                (saved["initial_cov_aa"], c[35]))) and \
+                abs(saved["initial_pose_a"] - support.yaw_of(p.orientation)) < 1e-6
+        saved, msg = None, None
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline:
+            stamps = {support.stamp_key(m.header.stamp): m for m in self.poses.since(0)}
+            saved = rospy.get_param("/" + NODE)
+            msg = stamps.get(support.stamp_key(rospy.Time.from_sec(saved.get("saved_pose_stamp", 0.0))))
+            if msg is not None and all(k in saved for k in SAVED_KEYS) and matches(saved, msg):
                 break
-            rospy.sleep(0.05)
-        msg = stamps.get(support.stamp_key(rospy.Time.from_sec(self.param("saved_pose_stamp"))))
+            time.sleep(0.05)
         self.assertIsNotNone(msg, "the saved stamp is not the stamp of a published amcl_pose")
         p, c = msg.pose.pose, msg.pose.covariance
-        self.assertAlmostEqual(self.param("initial_pose_x"), p.position.x, places=9)
-        self.assertAlmostEqual(self.param("initial_pose_y"), p.position.y, places=9)
-        self.assertAlmostEqual(self.param("initial_pose_a"), support.yaw_of(p.orientation), places=6)
-        self.assertAlmostEqual(self.param("initial_cov_xx"), c[0], places=9)
-        self.assertAlmostEqual(self.param("initial_cov_yy"), c[7], places=9)
-        self.assertAlmostEqual(self.param("initial_cov_aa"), c[35], places=9)
+        self.assertAlmostEqual(saved["initial_pose_x"], p.position.x, places=9)
+        self.assertAlmostEqual(saved["initial_pose_y"], p.position.y, places=9)
+        self.assertAlmostEqual(saved["initial_pose_a"], support.yaw_of(p.orientation), places=6)
+        self.assertAlmostEqual(saved["initial_cov_xx"], c[0], places=9)
+        self.assertAlmostEqual(saved["initial_cov_yy"], c[7], places=9)
+        self.assertAlmostEqual(saved["initial_cov_aa"], c[35], places=9)
         odom = self.sim.odom_by_stamp[support.stamp_key(msg.header.stamp)]
-        self.assertAlmostEqual(self.param("saved_odom_x"), odom[0], places=6)
-        self.assertAlmostEqual(self.param("saved_odom_y"), odom[1], places=6)
+        self.assertAlmostEqual(saved["saved_odom_x"], odom[0], places=6)
+        self.assertAlmostEqual(saved["saved_odom_y"], odom[1], places=6)
 
     # 30 ---------------------------------------------------------------------------------
     def test_30_restart_resumes_where_the_robot_is(self):

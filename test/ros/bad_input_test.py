@@ -32,10 +32,8 @@ data returns:
 import math
 import os
 import re
-import shutil
 import sys
 import tempfile
-import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
@@ -73,7 +71,7 @@ def invalid_third(ranges):
     return out
 
 
-class BadInputTest(unittest.TestCase):
+class BadInputTest(support.SimNodeTestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="tag_amcl_bad_input_")
@@ -102,14 +100,6 @@ class BadInputTest(unittest.TestCase):
             raise RuntimeError("tag_amcl_node did not come up: %s" % cls.node.stderr())
         cls.sim.set(moving=True)
         cls.sim.start()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.sim.stop()
-        code = cls.node.stop()
-        print("tag_amcl_node exit code %s; logs in %s" % (code, cls.tmp))
-        if code == 0:
-            shutil.rmtree(cls.tmp, ignore_errors=True)
 
     # Helpers ------------------------------------------------------------------------------
     def pose_error(self, msg):
@@ -330,7 +320,7 @@ class BadInputTest(unittest.TestCase):
         seeds.publish(seed)
         self.expect_warning(r"ignoring tag seed: stamped 4000000000", start)
         poses.publish(seed)
-        self.expect_warning(r"ignoring initial pose: stamped 4000000000", start)
+        self.expect_warning(r"ignoring initial pose from /initialpose: stamped 4000000000", start)
         self.assert_responsive()
         self.wait_tracking("after messages from the far future")
 

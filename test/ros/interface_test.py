@@ -20,10 +20,8 @@ without initial_pose_*; the steps run in order (numbered methods):
 import math
 import os
 import re
-import shutil
 import sys
 import tempfile
-import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
@@ -65,7 +63,7 @@ def stderr_lines(process):
     return [ANSI.sub("", line).strip() for line in process.stderr().splitlines() if line.strip()]
 
 
-class InterfaceTest(unittest.TestCase):
+class InterfaceTest(support.SimNodeTestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="tag_amcl_interface_")
@@ -87,18 +85,7 @@ class InterfaceTest(unittest.TestCase):
         if not ok:
             raise RuntimeError("tag_amcl_node did not come up: %s" % cls.node.stderr())
 
-    @classmethod
-    def tearDownClass(cls):
-        cls.sim.stop()
-        code = cls.node.stop()
-        print("tag_amcl_node exit code %s; logs in %s" % (code, cls.tmp))
-        if code == 0:
-            shutil.rmtree(cls.tmp, ignore_errors=True)
-
     # Helpers --------------------------------------------------------------------------
-    def assert_alive(self):
-        self.assertTrue(self.node.alive(), "tag_amcl_node died: %s" % self.node.stderr()[-2000:])
-
     def diagnostic(self, message):
         for status in message.status:
             if status.name.endswith("Localization"):
@@ -198,7 +185,7 @@ class InterfaceTest(unittest.TestCase):
         start = self.rosout.count()
         self.initialpose.publish(support.initial_pose_msg(self.sim.start_pose, frame="odom",
                                                           stamp=self.sim.now()))
-        warning = self.rosout.find(r"ignoring initial pose in frame 'odom'", node="/" + NODE,
+        warning = self.rosout.find(r"ignoring initial pose from /initialpose in frame 'odom'", node="/" + NODE,
                                    start=start, timeout=10.0)
         self.assertIsNotNone(warning, "no warning for an initialpose in frame 'odom'")
         self.assertIn("map", warning.msg)  # names the frame it wants
@@ -259,7 +246,7 @@ class InterfaceTest(unittest.TestCase):
         elsewhere = (8.5, 1.5, 2.0)  # free space, far from the robot
         self.initialpose.publish(support.initial_pose_msg(elsewhere, frame="odom",
                                                           stamp=self.sim.now()))
-        self.assertIsNotNone(self.rosout.find(r"ignoring initial pose in frame 'odom'",
+        self.assertIsNotNone(self.rosout.find(r"ignoring initial pose from /initialpose in frame 'odom'",
                                               node="/" + NODE, start=start, timeout=10.0))
         pose_start = self.poses.count()
         self.call("/request_nomotion_update")

@@ -21,10 +21,8 @@ changes its parameters while it tracks; the steps run in order:
 """
 
 import os
-import shutil
 import sys
 import tempfile
-import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
@@ -42,7 +40,7 @@ TRACK_YAW = 0.05  # rad
 BEAMS = 181  # SimRobot's scan
 
 
-class ReconfigureTest(unittest.TestCase):
+class ReconfigureTest(support.SimNodeTestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="tag_amcl_reconfigure_")
@@ -51,8 +49,10 @@ class ReconfigureTest(unittest.TestCase):
         cls.rosout = support.RosoutLog()
         cls.status = support.TopicLog("/%s/status" % NODE, LocalizationStatus)
         cls.poses = support.TopicLog("/amcl_pose", PoseWithCovarianceStamped)
+        # The robot stands at its start pose until the node has taken it as its
+        # initial pose (a node that starts late under load would otherwise get
+        # it where the robot was seconds ago).
         cls.sim = support.SimRobot(cls.world, speed=2.0)
-        cls.sim.set(moving=True)
         cls.sim.start()
         start = cls.sim.start_pose
         cls.node = support.NodeProcess(NODE, {
@@ -65,20 +65,13 @@ class ReconfigureTest(unittest.TestCase):
             "laser_max_beams": 60, "laser_z_hit": 0.9, "laser_z_rand": 0.1, "laser_sigma_hit": 0.1,
             "use_tag_seeds": False, "save_pose_rate": -1.0, "random_seed": 5,
         }, log_dir=cls.tmp)
+        # On its stdout: the status of that transition can go out before our subscription is connected.
+        if not support.wait_until(lambda: "state UNINITIALIZED -> TRACKING" in cls.node.stdout(), 30.0, period=0.05):
+            raise RuntimeError("tag_amcl_node did not take its initial pose: %s" % cls.node.stderr()[-2000:])
+        cls.sim.set(moving=True)
         cls.client = Client("/" + NODE, timeout=30)
 
-    @classmethod
-    def tearDownClass(cls):
-        cls.sim.stop()
-        code = cls.node.stop()
-        print("tag_amcl_node exit code %s; logs in %s" % (code, cls.tmp))
-        if code == 0:
-            shutil.rmtree(cls.tmp, ignore_errors=True)
-
     # Helpers ----------------------------------------------------------------------------
-    def assert_alive(self):
-        self.assertTrue(self.node.alive(), "tag_amcl_node died: %s" % self.node.stderr()[-2000:])
-
     def wait_updates(self, n, start=None):
         """The status messages of the next n filter updates."""
         start = self.status.count() if start is None else start

@@ -16,10 +16,12 @@ backwards, so rospy.sleep / rospy timers are not used.
 import math
 import os
 import re
+import shutil
 import signal
 import subprocess
 import tempfile
 import threading
+import unittest
 import time
 
 import numpy as np
@@ -599,6 +601,36 @@ class NodeProcess:
             self._stdout.flush()
         with open(self.stdout_path) as f:
             return f.read()
+
+
+class SimNodeTestCase(unittest.TestCase):
+    """A rostest of one tag_amcl_node (cls.node, a NodeProcess) driven by a SimRobot
+    (cls.sim), with its logs in cls.tmp (kept when the node did not exit cleanly
+    or a test failed: the node's own output says why)."""
+
+    failed = False
+
+    def run(self, result=None):
+        problems = (lambda r: len(r.failures) + len(r.errors)) if result is not None else None
+        before = problems(result) if problems else 0
+        outcome = super().run(result)
+        if problems and problems(result) > before:
+            type(self).failed = True
+        return outcome
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.sim.stop()
+        code = cls.node.stop()
+        if code == 0 and not cls.failed:
+            shutil.rmtree(cls.tmp, ignore_errors=True)
+            print("tag_amcl_node exit code 0")
+        else:
+            print("tag_amcl_node exit code %s%s; logs kept in %s"
+                  % (code, ", a test failed" if cls.failed else "", cls.tmp))
+
+    def assert_alive(self):
+        self.assertTrue(self.node.alive(), "tag_amcl_node died: %s" % self.node.stderr()[-2000:])
 
 
 def wait_for_subscriber(node_name, topic, timeout=20.0):
