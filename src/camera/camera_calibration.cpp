@@ -2,11 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "tag_amcl/common/format_number.h"
 #include "tag_amcl/common/yaml_file.h"
 
 namespace tag_amcl {
@@ -62,7 +64,28 @@ std::vector<std::string> ValidateCameraCalibration(const CameraCalibration& c) {
     errors.push_back("image_width x image_height (" + std::to_string(c.width) + "x" +
                      std::to_string(c.height) + ") must be 1 to " + std::to_string(kMaxCameraSide) + " a side");
   }
-  if (!(c.K(0, 0) > 0.0) || !(c.K(1, 1) > 0.0)) errors.push_back("camera_matrix fx and fy must be > 0");
+  if (!c.K.allFinite()) {
+    errors.push_back("camera_matrix must be finite");
+  } else if (!(c.K(0, 0) > 0.0) || !(c.K(1, 1) > 0.0)) {
+    errors.push_back("camera_matrix fx and fy must be > 0");
+  } else if (c.width > 0 && c.height > 0) {
+    // A lens sees between ~0.06 deg (fx = 1000 image widths) and a fisheye's
+    // 180 deg and more (fx ~ a third of the width): beyond, a typo or another camera's file.
+    const double side = std::max(c.width, c.height);
+    for (const double f : {c.K(0, 0), c.K(1, 1)}) {
+      if (f < kMinFocalPerSide * side || f > kMaxFocalPerSide * side) {
+        errors.push_back("camera_matrix focal length " + FormatNumber(f) + " px is implausible for a " +
+                         std::to_string(c.width) + "x" + std::to_string(c.height) + " image (" +
+                         FormatNumber(kMinFocalPerSide * side) + " to " + FormatNumber(kMaxFocalPerSide * side) +
+                         " px)");
+        break;
+      }
+    }
+    if (c.K(0, 2) < -c.width || c.K(0, 2) > 2.0 * c.width || c.K(1, 2) < -c.height || c.K(1, 2) > 2.0 * c.height) {
+      errors.push_back("camera_matrix principal point (" + FormatNumber(c.K(0, 2)) + ", " + FormatNumber(c.K(1, 2)) +
+                       ") is far outside the " + std::to_string(c.width) + "x" + std::to_string(c.height) + " image");
+    }
+  }
   if (c.K(2, 0) != 0.0 || c.K(2, 1) != 0.0 || c.K(2, 2) != 1.0 || c.K(1, 0) != 0.0) {
     errors.push_back("camera_matrix must be upper triangular with K[2][2] = 1");
   }

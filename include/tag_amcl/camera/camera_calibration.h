@@ -13,6 +13,9 @@ namespace tag_amcl {
 // The largest image side a calibration may have (a 16K sensor): larger ones
 // are typos that would allocate gigabytes of lookup tables.
 constexpr int kMaxCameraSide = 16384;
+// Plausible focal lengths, in pixels per pixel of the image's longer side.
+constexpr double kMinFocalPerSide = 0.01;
+constexpr double kMaxFocalPerSide = 1000.0;
 
 struct CameraCalibration {
   int width = 0;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,27 @@ TEST(CameraCalibrationTest, ImageSizesBeyondAnySensorAreRefused) {
   c.width = c.height = 100000;
   EXPECT_TRUE(Mentions(ValidateCameraCalibration(c), "(100000x100000) must be 1 to 16384 a side"));
   c.width = c.height = kMaxCameraSide;
+  EXPECT_TRUE(ValidateCameraCalibration(c).empty());
+}
+
+// Issue 14: absurd intrinsics (a typo, another camera's file) were accepted.
+TEST(CameraCalibrationTest, ImplausibleIntrinsicsAreRefused) {
+  const CameraCalibration good = LoadCameraCalibration(kConfig + "c920_1280x720.yaml");
+  CameraCalibration c = good;
+  c.K(0, 0) = 1e9;
+  EXPECT_TRUE(Mentions(ValidateCameraCalibration(c), "focal length 1e+09 px is implausible for a 1280x720 image"))
+      << ValidateCameraCalibration(c).front();
+  c = good;
+  c.K(1, 1) = 2.0;  // 0.0016 image widths
+  EXPECT_TRUE(Mentions(ValidateCameraCalibration(c), "implausible"));
+  c = good;
+  c.K(0, 0) = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(Mentions(ValidateCameraCalibration(c), "camera_matrix must be finite"));
+  c = good;
+  c.K(0, 2) = 50000.0;
+  EXPECT_TRUE(Mentions(ValidateCameraCalibration(c), "principal point"));
+  c = good;
+  c.K(0, 0) = c.K(1, 1) = 0.32 * 1280;  // a 180 deg fisheye
   EXPECT_TRUE(ValidateCameraCalibration(c).empty());
 }
 
