@@ -87,12 +87,12 @@ endif()
 # ---------------------------------------------------------------------------
 # Benchmarks (programs, not tests).
 # Every benchmarks/<name>_bench.cpp is one program linked to the core (the
-# ROS shells' too for what the nodes publish: scan_fit_cloud_bench).
+# ROS shells' too for what the nodes publish: the *_cloud(s)_bench programs).
 file(GLOB BENCHMARK_SOURCES CONFIGURE_DEPENDS benchmarks/*_bench.cpp)
 foreach(bench_source ${BENCHMARK_SOURCES})
   get_filename_component(bench_name ${bench_source} NAME_WE)
   add_executable(${bench_name} ${bench_source})
-  if(bench_name STREQUAL "scan_fit_cloud_bench")
+  if(bench_name MATCHES "_clouds?_bench$")
     target_link_libraries(${bench_name} tag_amcl_ros)
   else()
     target_link_libraries(${bench_name} tag_amcl_core)

@@ -6,7 +6,9 @@
 // builds or loads the feature map, takes omnicamera frames from
 // `omnicam/image_raw` (their vertical edges are detected as each frame
 // arrives, so an update only reads the bearings) and the odometry at their
-// stamps from tf, and publishes what each update did on ~<name>/status. Parameters:
+// stamps from tf, and publishes what each update did on ~<name>/status (and,
+// while subscribed, its lines and point landmarks at the estimate on
+// ~<name>/lines and ~<name>/points). Parameters:
 // include/tag_amcl/ros/landmark_plugin_params.h, docs/features.md.
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticStatus.h>
@@ -30,6 +32,7 @@
 #include "tag_amcl/features/feature_map_builder.h"
 #include "tag_amcl/features/feature_map_io.h"
 #include "tag_amcl/features/landmark_reweighter.h"
+#include "tag_amcl/ros/landmark_clouds.h"
 #include "tag_amcl/ros/landmark_plugin_params.h"
 #include "tag_amcl/ros/measurement_model.h"
 #include "tag_amcl/ros/param_reader.h"
@@ -82,6 +85,8 @@ class LandmarkMeasurementModel : public MeasurementModel {
     ros::NodeHandle node_private("~");
     node_private.param<std::string>("odom_frame_id", odom_frame_, "odom");
     node_private.param<std::string>("base_frame_id", base_frame_, "base_link");
+    node_private.param<std::string>("global_frame_id", global_frame_, "map");
+    global_frame_ = StripSlash(global_frame_);
     odom_frame_ = StripSlash(odom_frame_);
     base_frame_ = StripSlash(base_frame_);
 
@@ -121,6 +126,8 @@ class LandmarkMeasurementModel : public MeasurementModel {
       image_sub_ = nh.subscribe(params_.image_topic, 3, &LandmarkMeasurementModel::imageReceived, this);
     }
     status_pub_ = private_nh.advertise<diagnostic_msgs::DiagnosticStatus>("status", 10);
+    lines_pub_ = private_nh.advertise<sensor_msgs::PointCloud2>("lines", 2);
+    points_pub_ = private_nh.advertise<sensor_msgs::PointCloud2>("points", 2);
     ROS_INFO("tag_amcl: %s: %s, heading correction %s (sigma %.2f deg)", name.c_str(),
              params_.reweighter.use_omnicam ? ("lines + omnicamera edges from " + nh.resolveName(params_.image_topic)).c_str()
                                             : "lines only",
@@ -136,6 +143,7 @@ class LandmarkMeasurementModel : public MeasurementModel {
     handOverFrame(context);
     const bool reweighted = core_->reweight(context, particles);
     publishStatus();
+    publishClouds(context);
     return reweighted;
   }
 
@@ -268,16 +276,28 @@ class LandmarkMeasurementModel : public MeasurementModel {
     status_pub_.publish(status);
   }
 
+  // What this update saw, at the estimate it was weighed against; built only
+  // for a subscriber (the update's cost is unchanged otherwise).
+  void publishClouds(const ReweightContext& context) {
+    if (!context.has_estimate) return;
+    const bool lines = lines_pub_.getNumSubscribers() > 0, points = points_pub_.getNumSubscribers() > 0;
+    if (!lines && !points) return;
+    const LandmarkObservation& seen = core_->lastObservation();
+    const ros::Time stamp(context.stamp);
+    if (lines) lines_pub_.publish(LineCloud(seen.lines, context.estimate, global_frame_, stamp));
+    if (points) points_pub_.publish(PointLandmarkCloud(seen.points, context.estimate, global_frame_, stamp));
+  }
+
   std::string name_;
   std::shared_ptr<const OccupancyMap> map_;
   LandmarkPluginParams params_;
   std::unique_ptr<LandmarkReweighter> core_;
   OmniCameraCalibration calibration_;
-  std::string odom_frame_, base_frame_;
+  std::string odom_frame_, base_frame_, global_frame_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Subscriber image_sub_;
-  ros::Publisher status_pub_;
+  ros::Publisher status_pub_, lines_pub_, points_pub_;
   // The last frames' edges (detected on arrival), for the one nearest a scan.
   struct Frame {
     ros::Time stamp;

@@ -17,6 +17,9 @@ the bag's static tf:
       the omnicamera on most, heading hints given, no frame without odometry)
   30  the pose at the end within MAX_ALONG / MAX_XY / MAX_YAW of the truth
       (along the corridor is where LiDAR alone drifts: tools/corridor_experiment.py)
+  40  ~landmarks/lines and ~landmarks/points (PointCloud2, map frame, for
+      rviz): one of each per update while subscribed, the lines' points on
+      the corridor's walls, the point landmarks on the walls too (door frames)
 """
 
 import math
@@ -37,6 +40,8 @@ import rostest  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 from geometry_msgs.msg import PoseWithCovarianceStamped  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
+from sensor_msgs import point_cloud2  # noqa: E402
+from sensor_msgs.msg import PointCloud2  # noqa: E402
 from tag_amcl.msg import LocalizationStatus  # noqa: E402
 
 import rostest_support as support  # noqa: E402
@@ -49,6 +54,13 @@ START = (10.0, 1.0, 0.0)  # the scenario's start pose
 MAX_ALONG = 0.10  # m, the issue's goal for the plugin where LiDAR drifts
 MAX_XY = 0.10
 MAX_YAW = math.radians(1.0)
+WALLS_Y = (0.0, 2.0)  # the corridor's wall faces (tools/make_worlds.py: 2 m wide, from y = 0)
+# m, a drawn feature point from the nearest wall face, the estimate's error
+# included: median and 95th percentile. Measured over 2 runs (32 000 line
+# points, 720 point landmarks): lines median 0.015-0.016 m, p95 0.084 m,
+# p99 0.13 m; points 0.006 / 0.044 / 0.069 m.
+MAX_OFF_WALL_MEDIAN = 0.04
+MAX_OFF_WALL = 0.12
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 
@@ -120,6 +132,8 @@ class LandmarkPluginTest(unittest.TestCase):
         plugin = support.TopicLog("/%s/landmarks/status" % NODE, DiagnosticStatus)
         poses = support.TopicLog("/amcl_pose", PoseWithCovarianceStamped)
         truth = support.TopicLog("/ground_truth", Odometry, queue_size=5000)
+        lines = support.TopicLog("/%s/landmarks/lines" % NODE, PointCloud2)
+        points = support.TopicLog("/%s/landmarks/points" % NODE, PointCloud2)
         node = support.NodeProcess(NODE, params, log_dir=self.tmp)
         try:
             # On stdout: an INFO at start-up can go out on /rosout before any
@@ -130,6 +144,9 @@ class LandmarkPluginTest(unittest.TestCase):
             self.assertTrue(support.wait_until(
                 lambda: support.subscriber_count("/omnicam/image_raw") >= 1 and
                 support.subscriber_count("/scan") >= 1, 20.0), "the node did not subscribe")
+            self.assertTrue(support.wait_until(
+                lambda: lines.subscriber.get_num_connections() >= 1 and
+                points.subscriber.get_num_connections() >= 1, 20.0), "no connection to the landmark clouds")
             support.play_bag(self.bag, rate=PLAY_RATE, timeout=120,
                              topics=support.SIM_BAG_TOPICS + ("/omnicam/image_raw",))
             end = support.SCENARIO_START_TIME + BAG_SECONDS - 1.0
@@ -142,7 +159,7 @@ class LandmarkPluginTest(unittest.TestCase):
         finally:
             node.stop()
         LandmarkPluginTest.run_data = {"status": status, "plugin": plugin, "poses": poses, "truth": truth,
-                                       "log": node.stdout() + node.stderr()}
+                                       "lines": lines, "points": points, "log": node.stdout() + node.stderr()}
         return LandmarkPluginTest.run_data
 
     def test_20_plugin_loaded_and_reweights(self):
@@ -183,6 +200,28 @@ class LandmarkPluginTest(unittest.TestCase):
         self.assertLessEqual(along, MAX_ALONG)
         self.assertLessEqual(xy, MAX_XY)
         self.assertLessEqual(yaw, MAX_YAW)
+
+    def test_40_landmark_clouds(self):
+        data = self.run_bag()
+        updates = int(values(data["plugin"].last())["updates"])
+        for name in ("lines", "points"):
+            clouds = data[name].since(0)
+            rospy.loginfo("%d %s clouds for %d updates", len(clouds), name, updates)
+            # The first updates may go out before the connection is made.
+            self.assertGreaterEqual(len(clouds), updates - 2, name)
+            self.assertLessEqual(len(clouds), updates, name)
+            self.assertTrue(all(c.header.frame_id == "map" for c in clouds), name)
+            xy = [(x, y) for c in clouds for x, y in point_cloud2.read_points(c, ("x", "y"), skip_nans=True)]
+            self.assertGreater(len(xy), len(clouds), "%s: nearly empty clouds" % name)
+            off = sorted(min(abs(y - wall) for wall in WALLS_Y) for _, y in xy)
+            median, p95 = off[len(off) // 2], off[int(0.95 * (len(off) - 1))]
+            rospy.loginfo("%s: %d points, off the walls: median %.3f m, p95 %.3f m, p99 %.3f m", name, len(xy),
+                          median, p95, off[int(0.99 * (len(off) - 1))])
+            # The tail is the estimate's yaw error times the range (1 deg at 7 m: 0.12 m).
+            self.assertLessEqual(median, MAX_OFF_WALL_MEDIAN, name)
+            self.assertLessEqual(p95, MAX_OFF_WALL, name)
+        sigmas = [s for c in data["points"].since(0) for (s,) in point_cloud2.read_points(c, ("sigma",))]
+        self.assertTrue(all(0.0 < s < 0.5 for s in sigmas), "point sigmas %s" % sigmas[:20])
 
 
 if __name__ == "__main__":

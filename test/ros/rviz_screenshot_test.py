@@ -57,7 +57,8 @@ SCREEN = (1280, 800)
 FIRST_DISPLAY = 97
 
 # Every topic of config/rviz/tag_amcl.rviz (/tag_amcl/status: the panel's).
-CONFIG_TOPICS = ["/map", "/particlecloud", "/amcl_pose", "/scan", "/tag_amcl/scan_fit", "/tag_seed",
+CONFIG_TOPICS = ["/map", "/particlecloud", "/amcl_pose", "/scan", "/tag_amcl/scan_fit",
+                 "/tag_amcl/landmarks/lines", "/tag_amcl/landmarks/points", "/tag_seed",
                  "/tag_localizer/markers", "/tag_localizer/image_detections",
                  "/tag_amcl/status", "/tf"]
 
