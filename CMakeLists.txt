@@ -89,6 +89,8 @@ endif()
 # Every benchmarks/<name>_bench.cpp is one program linked to the core (the
 # ROS shells' too for what the nodes publish: scan_fit_cloud_bench).
 file(GLOB BENCHMARK_SOURCES CONFIGURE_DEPENDS benchmarks/*_bench.cpp)
+# pcl_comparison_bench needs PCL and is added below only when PCL is found.
+list(FILTER BENCHMARK_SOURCES EXCLUDE REGEX "/pcl_comparison_bench\\.cpp$")
 foreach(bench_source ${BENCHMARK_SOURCES})
   get_filename_component(bench_name ${bench_source} NAME_WE)
   add_executable(${bench_name} ${bench_source})
@@ -98,6 +100,23 @@ foreach(bench_source ${BENCHMARK_SOURCES})
     target_link_libraries(${bench_name} tag_amcl_core)
   endif()
 endforeach()
+# Our nearest-neighbour search, voxel cells and landmark clustering against
+# PCL's (issue 15 item 8; benchmarks/README.md, "PCL comparison"). PCL is a
+# benchmark-only dependency: not in package.xml, not installed by default
+# (scripts/install_deps.sh --pcl, `make pcl-bench`); without it this target
+# does not exist and nothing else changes.
+find_package(PCL 1.10 QUIET COMPONENTS common kdtree search filters segmentation)
+if(PCL_FOUND)
+  add_executable(pcl_comparison_bench benchmarks/pcl_comparison_bench.cpp)
+  target_include_directories(pcl_comparison_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(pcl_comparison_bench PRIVATE ${PCL_DEFINITIONS})
+  # The association's Mahalanobis forms as the core computes them (no FMA contraction).
+  target_compile_options(pcl_comparison_bench PRIVATE -ffp-contract=off)
+  target_link_libraries(pcl_comparison_bench tag_amcl_core ${PCL_LIBRARIES})
+  message(STATUS "tag_amcl: PCL ${PCL_VERSION} found: pcl_comparison_bench is built")
+else()
+  message(STATUS "tag_amcl: PCL not found: pcl_comparison_bench is not built (make pcl-bench installs it)")
+endif()
 
 install(TARGETS tag_amcl_core tag_amcl_ros ${PLUGIN_LIBRARIES} ${PROGRAMS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

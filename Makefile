@@ -6,7 +6,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench sanitize fuzz fuzz-replay clean
+.PHONY: all deps build test demo bench pcl-bench sanitize fuzz fuzz-replay clean
 
 all: build
 
@@ -26,6 +26,18 @@ demo: deps
 bench: deps
 	bash scripts/build.sh
 	bash benchmarks/run_benchmarks.sh
+
+# Our nearest-neighbour search, voxel cells and landmark clustering against
+# PCL's (benchmarks/README.md, "PCL comparison"): installs libpcl-dev (only
+# here: the package does not depend on PCL), builds the benchmark (Release;
+# --force-cmake: a workspace configured before PCL was there finds it now)
+# and runs it; output in build/benchmarks/pcl_comparison_bench.txt.
+pcl-bench: deps
+	bash scripts/install_deps.sh --pcl
+	bash scripts/build.sh --force-cmake pcl_comparison_bench
+	mkdir -p build/benchmarks
+	set -o pipefail; OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 "$${TAG_AMCL_WS:-build/.ws}/devel/lib/tag_amcl/pcl_comparison_bench" \
+	  $${PCL_BENCH_ARGS:-} | tee build/benchmarks/pcl_comparison_bench.txt
 
 sanitize: deps
 	bash scripts/sanitize.sh address

@@ -40,6 +40,9 @@
   <depend>yaml-cpp</depend>
   <depend>apriltag</depend>
   <depend>rviz</depend>
+  <!-- No PCL here: only benchmarks/pcl_comparison_bench uses it, a benchmark-only dependency
+       installed on request (make pcl-bench, or install_deps.sh with its pcl option); benchmarks/README.md,
+       "PCL comparison", has the figures (ours is faster or equal, PCL would add ~230 packages). -->
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

@@ -9,11 +9,21 @@
 # the tools only (SYSTEM_PACKAGES); Debian's ROS packages are never installed
 # beside Noetic's. INSTALL_DEPS_DRY_RUN=1 prints the plan instead of running
 # it; TAG_AMCL_NOETIC_PREFIX names another Noetic prefix (tests).
+# Usage: scripts/install_deps.sh [--pcl]
+#   --pcl (or INSTALL_DEPS_PCL=1) adds PCL_PACKAGES, for benchmarks/
+#   pcl_comparison_bench only (`make pcl-bench`); never installed otherwise.
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 NOETIC="${TAG_AMCL_NOETIC_PREFIX:-/opt/ros/noetic}"
 DRY_RUN="${INSTALL_DEPS_DRY_RUN:-0}"
+WITH_PCL="${INSTALL_DEPS_PCL:-0}"
+for arg in "$@"; do
+  case "$arg" in
+    --pcl) WITH_PCL=1 ;;
+    *) echo "install_deps: unknown argument '$arg' (usage: install_deps.sh [--pcl])" >&2; exit 2 ;;
+  esac
+done
 
 # Debian's ROS 1 and the libraries package.xml names (rosdep's keys on Noetic).
 ROS_PACKAGES=(
@@ -51,6 +61,12 @@ SYSTEM_PACKAGES=(
 )
 # Fuzz harnesses (tools/fuzz_all.sh): clang with libFuzzer, ASan and UBSan (Debian 12's clang 14).
 FUZZ_PACKAGES=(clang libfuzzer-14-dev libclang-rt-14-dev)
+# PCL, for benchmarks/pcl_comparison_bench.cpp only (our nearest-neighbour,
+# voxel and clustering code against PCL's): only with --pcl. The package
+# itself does not use PCL and package.xml does not name it: libpcl-dev
+# brings about 230 more Debian packages (VTK, Qt OpenGL, all of Boost; 114 MB
+# download, 691 MB installed on Debian 12) into every install and CI run.
+PCL_PACKAGES=(libpcl-dev)
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -66,6 +82,7 @@ else
   PACKAGES=("${ROS_PACKAGES[@]}" "${SYSTEM_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}")
   NOETIC_MODE=0
 fi
+if [ "$WITH_PCL" = 1 ]; then PACKAGES+=("${PCL_PACKAGES[@]}"); fi
 
 if [ "$DRY_RUN" = 1 ]; then echo "install_deps: packages: ${PACKAGES[*]}"; fi
 missing=()

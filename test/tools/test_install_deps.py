@@ -50,3 +50,17 @@ def test_the_debian_ros_pattern_knows_the_debian_list(tmp_path):
     # The check above can fail: on Debian most of the plan is Debian ROS.
     packages, _ = plan(tmp_path, noetic=False)
     assert len([p for p in packages if DEBIAN_ROS.search(p)]) >= 30
+
+
+def test_pcl_only_when_asked(tmp_path):
+    # PCL is for benchmarks/pcl_comparison_bench only: never in the default plan.
+    packages, _ = plan(tmp_path, noetic=False)
+    assert "libpcl-dev" not in packages
+    env = dict(os.environ, INSTALL_DEPS_DRY_RUN="1", TAG_AMCL_NOETIC_PREFIX=str(tmp_path / "none"))
+    for extra_env, args in (({}, ["--pcl"]), ({"INSTALL_DEPS_PCL": "1"}, [])):
+        result = subprocess.run(["bash", str(SCRIPT)] + args, capture_output=True, text=True,
+                                env=dict(env, **extra_env), timeout=60)
+        assert result.returncode == 0, result.stdout + result.stderr
+        assert "libpcl-dev" in re.search(r"^install_deps: packages: (.*)$", result.stdout, re.MULTILINE).group(1).split()
+    bad = subprocess.run(["bash", str(SCRIPT), "--bogus"], capture_output=True, text=True, env=env, timeout=60)
+    assert bad.returncode == 2 and "unknown argument" in bad.stderr
