@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_scene.h"
 #include "bench_support.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/features/feature_map_builder.h"
@@ -70,18 +71,6 @@ void Report(const char* name, const Stats& s, double goal_ms = -1.0) {
   std::printf("\n");
 }
 
-// The package's source: <workspace>/src/tag_amcl for <workspace>/devel/lib/tag_amcl/features_bench.
-std::string PackageDirOfExecutable() {
-  char exe[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (n <= 0) return ".";
-  std::string path(exe, static_cast<size_t>(n));
-  for (int up = 0; up < 4; ++up) path = path.substr(0, path.find_last_of('/'));
-  char resolved[PATH_MAX];
-  if (!realpath((path + "/src/tag_amcl").c_str(), resolved)) return ".";
-  return resolved;
-}
-
 int Main(int argc, char** argv) {
   int reps = 200, n_particles = 2000;
   std::string root;
@@ -94,7 +83,7 @@ int Main(int argc, char** argv) {
       return 2;
     }
   }
-  if (root.empty()) root = PackageDirOfExecutable();
+  if (root.empty()) root = bench::PackageDirOfExecutable();
   if (reps < 1 || n_particles < 1) {
     std::fprintf(stderr, "features_bench: --reps and --particles must be >= 1\n");
     return 2;

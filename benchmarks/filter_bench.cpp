@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_scene.h"
 #include "bench_support.h"
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/common/random.h"
@@ -334,20 +335,6 @@ const Pose2 kLaserInBase(0.1, 0.0, 0.0);
 const Pose2 kOdomStep(0.1, 0.0, 0.05);  // odometry between two updates
 const Pose2 kOdomBefore(3.0, -2.0, 0.7);
 
-// First occupied cell along the ray, by steps of a quarter cell; range_max
-// (no return) when the ray leaves the map or travels range_max.
-double CastRay(const OccupancyMap& map, double x, double y, double angle, double range_max) {
-  const double step = 0.25 * map.resolution();
-  const double c = std::cos(angle), s = std::sin(angle);
-  for (double t = 0.0; t < range_max; t += step) {
-    int i, j;
-    map.worldToCell(x + c * t, y + s * t, &i, &j);
-    if (!map.inBounds(i, j)) return range_max;
-    if (map.isOccupied(i, j)) return t;
-  }
-  return range_max;
-}
-
 LaserScan SimulateScan(const OccupancyMap& map, const Pose2& base_in_map, Rng* rng) {
   LaserScan scan;
   scan.angle_min = -0.5 * kScanFov;
@@ -359,7 +346,7 @@ LaserScan SimulateScan(const OccupancyMap& map, const Pose2& base_in_map, Rng* r
   scan.ranges.resize(kScanBeams);
   for (int k = 0; k < kScanBeams; ++k) {
     const double angle = laser_in_map.yaw + scan.angle_min + k * scan.angle_increment;
-    const double r = CastRay(map, laser_in_map.x, laser_in_map.y, angle, kScanRangeMax);
+    const double r = bench::CastRay(map, laser_in_map.x, laser_in_map.y, angle, kScanRangeMax);
     scan.ranges[k] = r >= kScanRangeMax
                          ? static_cast<float>(kScanRangeMax)
                          : static_cast<float>(std::clamp(r + rng->gaussian(kRangeNoise), kScanRangeMin,

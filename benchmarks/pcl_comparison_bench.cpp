@@ -51,6 +51,7 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
+#include "bench_scene.h"
 #include "bench_support.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/features/feature_map_builder.h"
@@ -120,37 +121,10 @@ Stats Time(int reps, const std::function<void(int)>& work, int warmup = 1) {
   return bench::Summarize(ms);
 }
 
-std::string PackageDirOfExecutable() {
-  char exe[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (n <= 0) return ".";
-  std::string path(exe, static_cast<size_t>(n));
-  for (int up = 0; up < 4; ++up) path = path.substr(0, path.find_last_of('/'));
-  // build.sh's workspace holds links to the repository's entries: the
-  // repository is where package.xml really is (its ../shared has the data).
-  char resolved[PATH_MAX];
-  if (!realpath((path + "/src/tag_amcl/package.xml").c_str(), resolved)) return ".";
-  const std::string package_xml(resolved);
-  return package_xml.substr(0, package_xml.find_last_of('/'));
-}
-
 // ---------------------------------------------------------------------------
 // nn: the likelihood field vs a k-d tree of the occupied cells.
 
 constexpr double kMaxDistance = 2.0;  // laser_likelihood_max_dist (amcl and ours)
-
-// First occupied cell along the ray by quarter-cell steps (filter_bench's).
-double CastRay(const OccupancyMap& map, double x, double y, double angle, double range_max) {
-  const double step = 0.25 * map.resolution();
-  const double c = std::cos(angle), s = std::sin(angle);
-  for (double t = 0.0; t < range_max; t += step) {
-    int i, j;
-    map.worldToCell(x + c * t, y + s * t, &i, &j);
-    if (!map.inBounds(i, j)) return range_max;
-    if (map.isOccupied(i, j)) return t;
-  }
-  return range_max;
-}
 
 // An S300 scan (541 beams, 270 deg, 1 cm noise) 0.1 m ahead of base_link.
 LaserScan SimulateS300(const OccupancyMap& map, const Pose2& base_in_map, Rng* rng) {
@@ -162,7 +136,7 @@ LaserScan SimulateS300(const OccupancyMap& map, const Pose2& base_in_map, Rng* r
   scan.laser_in_base = Pose2(0.1, 0.0, 0.0);
   const Pose2 laser = base_in_map * scan.laser_in_base;
   for (int k = 0; k < 541; ++k) {
-    const double r = CastRay(map, laser.x, laser.y, laser.yaw + scan.angle_min + k * scan.angle_increment, 30.0);
+    const double r = bench::CastRay(map, laser.x, laser.y, laser.yaw + scan.angle_min + k * scan.angle_increment, 30.0);
     scan.ranges.push_back(r >= 30.0 ? 30.0f : static_cast<float>(std::clamp(r + rng->gaussian(0.01), 0.1, 29.99)));
   }
   return scan;
@@ -900,7 +874,7 @@ int Main(int argc, char** argv) {
   }
   if (quick) reps = std::min(reps, 8);
   if (reps < 1) reps = 1;
-  if (root.empty()) root = PackageDirOfExecutable();
+  if (root.empty()) root = bench::PackageDirOfExecutable();
   if (map_yaml.empty()) {
     map_yaml = root + "/../shared/data/benchmark2d/intel/map.yaml";
     if (!std::ifstream(map_yaml)) map_yaml = root + "/maps/factory.yaml";

@@ -1,0 +1,48 @@
+#pragma once
+// What the benchmarks that read the package's files or simulate scans on a
+// map share (bench_support.h is the timing alone). Header-only.
+
+#include <limits.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <string>
+
+#include "tag_amcl/map/occupancy_map.h"
+
+namespace tag_amcl {
+namespace bench {
+
+// The repository of <workspace>/devel/lib/tag_amcl/<program>: where the
+// workspace's package.xml really is (scripts/build.sh's workspace holds
+// links to the repository's entries, and the repository's ../shared has the
+// data); "." when it cannot be found.
+inline std::string PackageDirOfExecutable() {
+  char exe[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (n <= 0) return ".";
+  std::string path(exe, static_cast<size_t>(n));
+  for (int up = 0; up < 4; ++up) path = path.substr(0, path.find_last_of('/'));
+  char resolved[PATH_MAX];
+  if (!realpath((path + "/src/tag_amcl/package.xml").c_str(), resolved)) return ".";
+  const std::string package_xml(resolved);
+  return package_xml.substr(0, package_xml.find_last_of('/'));
+}
+
+// First occupied cell along the ray, by steps of a quarter cell; range_max
+// (no return) when the ray leaves the map or travels range_max.
+inline double CastRay(const OccupancyMap& map, double x, double y, double angle, double range_max) {
+  const double step = 0.25 * map.resolution();
+  const double c = std::cos(angle), s = std::sin(angle);
+  for (double t = 0.0; t < range_max; t += step) {
+    int i, j;
+    map.worldToCell(x + c * t, y + s * t, &i, &j);
+    if (!map.inBounds(i, j)) return range_max;
+    if (map.isOccupied(i, j)) return t;
+  }
+  return range_max;
+}
+
+}  // namespace bench
+}  // namespace tag_amcl
