@@ -6,7 +6,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench pcl-bench sanitize fuzz fuzz-replay clean
+.PHONY: all deps build test demo bench pcl-bench sanitize fuzz fuzz-replay catkin-tools clean
 
 all: build
 
@@ -48,6 +48,11 @@ fuzz: deps
 
 fuzz-replay: deps
 	bash tools/fuzz_all.sh --replay
+
+# `catkin build` with an install space and the install-space test on it
+# (scripts/catkin_tools_check.sh; a full build, not part of `make test`).
+catkin-tools: deps
+	bash scripts/catkin_tools_check.sh
 
 clean:
 	rm -rf build

@@ -50,6 +50,8 @@ ROS_PACKAGES=(
   python3-rospy python3-roslaunch
   libgtest-dev libgmock-dev googletest
   python3-numpy python3-yaml python3-pil
+  # `catkin build` (scripts/catkin_tools_check.sh, make catkin-tools; Noetic: python3-catkin-tools)
+  catkin-tools
 )
 # Tools that are no ROS package: the same on Debian and on a Noetic machine.
 SYSTEM_PACKAGES=(

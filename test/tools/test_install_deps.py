@@ -11,7 +11,7 @@ from pathlib import Path
 REPO_ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = REPO_ROOT / "scripts" / "install_deps.sh"
 # What Debian's ROS 1 packages are called (ros-core-dev, libroscpp-dev, python3-rospy, rviz, catkin, ...).
-DEBIAN_ROS = re.compile(r"^(ros-|catkin$|rviz$|librviz|python3-ros(?!dep)|python3-(tf2|std|geometry|nav|sensor|diagnostic)"
+DEBIAN_ROS = re.compile(r"^(ros-|catkin(-tools)?$|rviz$|librviz|python3-ros(?!dep)|python3-(tf2|std|geometry|nav|sensor|diagnostic)"
                         r"|lib(ros|tf2|message-filters|angles|diagnostic|std-|geometry-msgs|nav-msgs|sensor-msgs"
                         r"|visualization-msgs|cv-bridge|image-transport|rostest|apriltag)|pluginlib|image-transport"
                         r"|python3-gen)")
