@@ -6,7 +6,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench sanitize fuzz fuzz-replay clean
+.PHONY: all deps build test demo bench sanitize fuzz fuzz-replay portability clean
 
 all: build
 
@@ -36,6 +36,11 @@ fuzz: deps
 
 fuzz-replay: deps
 	bash tools/fuzz_all.sh --replay
+
+# Build and unit tests in a Debian 11 (bullseye) root, Noetic's toolchain
+# generation (scripts/portability_check.sh; long, not part of `make test`).
+portability:
+	bash scripts/portability_check.sh
 
 clean:
 	rm -rf build

@@ -794,8 +794,16 @@ void PartsSection(const Scene& scene, bool quick) {
 
 // Heap bytes in use (arena + mmapped blocks).
 size_t HeapInUse() {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
   const struct mallinfo2 mi = mallinfo2();
   return mi.uordblks + mi.hblkhd;
+#else
+  // glibc < 2.33 (Ubuntu 20.04's and Debian 11's 2.31) has no mallinfo2;
+  // mallinfo's int fields (read unsigned) wrap at 4 GiB, far above what the benchmark uses.
+  const struct mallinfo mi = mallinfo();
+  return static_cast<size_t>(static_cast<unsigned int>(mi.uordblks)) +
+         static_cast<size_t>(static_cast<unsigned int>(mi.hblkhd));
+#endif
 }
 
 long StatusKb(const char* key) {

@@ -48,6 +48,8 @@ SYSTEM_PACKAGES=(
   xvfb imagemagick x11-utils
   # benchmarks, experiments, the Python tool tests
   libbenchmark-dev python3-matplotlib python3-scipy python3-pytest
+  # scripts/portability_check.sh (a Debian 11 root, make portability)
+  debootstrap
 )
 # Fuzz harnesses (tools/fuzz_all.sh): clang with libFuzzer, ASan and UBSan (Debian 12's clang 14).
 FUZZ_PACKAGES=(clang libfuzzer-14-dev libclang-rt-14-dev)

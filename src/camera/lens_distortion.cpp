@@ -25,7 +25,13 @@ LensDistortion::LensDistortion(const CameraCalibration& calibration) {
 bool LensDistortion::undistort(const std::vector<cv::Point2d>& pixels, std::vector<cv::Point2d>* normalised) const {
   const cv::TermCriteria precise(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12);
   if (fisheye_) {
+#if CV_VERSION_MAJOR > 4 || (CV_VERSION_MAJOR == 4 && CV_VERSION_MINOR >= 6)
     cv::fisheye::undistortPoints(pixels, *normalised, K_, D_, cv::noArray(), cv::noArray(), precise);
+#else
+    // OpenCV < 4.6 (Noetic's 4.2, bullseye's 4.5.1) has no criteria argument:
+    // its fixed 10 Newton steps to 1e-8 serve, being quadratic.
+    cv::fisheye::undistortPoints(pixels, *normalised, K_, D_);
+#endif
   } else if (D_.empty()) {
     cv::undistortPoints(pixels, *normalised, K_, cv::noArray());
   } else {

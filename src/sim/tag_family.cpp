@@ -1,11 +1,15 @@
 #include "tag_amcl/sim/tag_family.h"
 
 #include <apriltag/apriltag.h>
+// The family headers of older libapriltag (Debian 11's 0.10) lack the
+// extern "C" guard that apriltag.h has.
+extern "C" {
 #include <apriltag/tag16h5.h>
 #include <apriltag/tag25h9.h>
 #include <apriltag/tag36h11.h>
 #include <apriltag/tagCircle21h7.h>
 #include <apriltag/tagStandard41h12.h>
+}
 
 #include <algorithm>
 #include <stdexcept>

@@ -5,7 +5,11 @@
 #include "tag_amcl/sim/camera_renderer.h"
 
 #include <apriltag/apriltag.h>
+// The family headers of older libapriltag (Debian 11's 0.10) lack the
+// extern "C" guard that apriltag.h has.
+extern "C" {
 #include <apriltag/tag36h11.h>
+}
 #include <gtest/gtest.h>
 
 #include <algorithm>
