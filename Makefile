@@ -6,7 +6,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench sanitize fuzz fuzz-replay portability clean
+.PHONY: all deps build test demo bench sanitize fuzz fuzz-replay colcon portability clean
 
 all: build
 
@@ -36,6 +36,11 @@ fuzz: deps
 
 fuzz-replay: deps
 	bash tools/fuzz_all.sh --replay
+
+# colcon build + colcon test (gtests) of the package in a fresh workspace, colcon
+# from PyPI in a venv (scripts/colcon_check.sh; long, not part of `make test`).
+colcon: deps
+	bash scripts/colcon_check.sh
 
 # Build and unit tests in a Debian 11 (bullseye) root, Noetic's toolchain
 # generation (scripts/portability_check.sh; long, not part of `make test`).

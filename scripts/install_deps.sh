@@ -50,6 +50,8 @@ SYSTEM_PACKAGES=(
   libbenchmark-dev python3-matplotlib python3-scipy python3-pytest
   # scripts/portability_check.sh (a Debian 11 root, make portability)
   debootstrap
+  # scripts/colcon_check.sh (colcon from PyPI in a venv, make colcon)
+  python3-venv
 )
 # Fuzz harnesses (tools/fuzz_all.sh): clang with libFuzzer, ASan and UBSan (Debian 12's clang 14).
 FUZZ_PACKAGES=(clang libfuzzer-14-dev libclang-rt-14-dev)

@@ -43,8 +43,9 @@ if [ "$(id -u)" -ne 0 ]; then exec sudo -E bash "$0" "$@"; fi
 #   24-48 px), and its detector aborts with "free(): invalid pointer" in the
 #   Hamming-filter, corner-refiner and fuzz-replay tests. The root builds
 #   Debian 12's apriltag 3.3.0 from its source package into /usr/local instead.
-# - debootstrap: the host's tool for making this root, not needed inside it.
-DROPPED=(xvfb imagemagick x11-utils libapriltag-dev debootstrap)
+# - debootstrap: the host's tool for making this root, not needed inside it;
+#   python3-venv: the host's for scripts/colcon_check.sh, likewise.
+DROPPED=(xvfb imagemagick x11-utils libapriltag-dev debootstrap python3-venv)
 # What the root needs beyond the two lists: bullseye's librviz-dev exports
 # -lOpenGL to its users without depending on libopengl-dev (linking the rviz
 # panel fails with "cannot find -lOpenGL"); Noetic's ros-noetic-rviz and
