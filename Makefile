@@ -6,7 +6,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench pcl-bench sanitize fuzz fuzz-replay catkin-tools clean
+.PHONY: all deps build test demo bench pcl-bench sanitize fuzz fuzz-replay catkin-tools colcon portability clean
 
 all: build
 
@@ -53,6 +53,16 @@ fuzz-replay: deps
 # (scripts/catkin_tools_check.sh; a full build, not part of `make test`).
 catkin-tools: deps
 	bash scripts/catkin_tools_check.sh
+
+# colcon build + colcon test (gtests) of the package in a fresh workspace, colcon
+# from PyPI in a venv (scripts/colcon_check.sh; long, not part of `make test`).
+colcon: deps
+	bash scripts/colcon_check.sh
+
+# Build and unit tests in a Debian 11 (bullseye) root, Noetic's toolchain
+# generation (scripts/portability_check.sh; long, not part of `make test`).
+portability:
+	bash scripts/portability_check.sh
 
 clean:
 	rm -rf build
