@@ -172,6 +172,9 @@ class TagLocalizerBadInputTest(unittest.TestCase):
         tiny = Image(height=1, width=1, encoding="mono8", step=1, data=b"\x80")
         tiny_info = copy.deepcopy(self.info)
         tiny_info.width = tiny_info.height = 1
+        # Intrinsics of that size (a 1 x 1 image with the full frame's fx is refused as implausible).
+        tiny_info.K = [1.0, 0.0, 0.5, 0.0, 1.0, 0.5, 0.0, 0.0, 1.0]
+        tiny_info.P = [1.0, 0.0, 0.5, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0, 0.0, 1.0, 0.0]
         self.calibrate(tiny_info, nodes=(RAW,))
         stamp = self.send(tiny)
         self.assertTrue(wait_until(lambda: self.detections.has(stamp), 10.0), "the 1x1 frame was not processed")

@@ -193,13 +193,14 @@ TEST_F(RefusalTest, LensWithAbsurdFocalLengthIsRefusedNotCast) {
   c.distortion_model = "plumb_bob";
   c.D = {0.092, -0.201, 0.0006, 0.0, 0.0};
   c.K << 1.8696057347150202e+185, 1.8910124250162856e+185, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0;
-  const LensDistortion lens(c);
-  TagCornerRefiner refiner{TagCornerRefinerParams{}};
-  auto corners = corners_;
-  std::string why;
-  EXPECT_FALSE(refiner.refine(image_, TagFamily("tag36h11").pattern(5), &lens, &corners, &why));
-  EXPECT_NE(why.find("neighbourhood is not in the image"), std::string::npos) << why;
-  for (int k = 0; k < 4; ++k) EXPECT_EQ(corners[k], corners_[k]);
+  // The fuzzer's camera_info (fx = 1.9e185) once reached the refiner, which
+  // cast its box at infinity to int; the calibration is now refused first.
+  try {
+    const LensDistortion lens(c);
+    FAIL() << "a lens with fx = 1.9e185 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("focal length"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TagCornerRefinerParamsTest, InvalidParametersAreNamed) {
