@@ -50,6 +50,8 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   params_ = LoadLocalizerNodeParams(&reader, &errors);
   if (!errors.empty()) throw std::runtime_error("invalid parameters: " + JoinErrors(errors));
   param_values_ = reader.values();
+  XmlRpc::XmlRpcValue saved_record;
+  if (private_nh_.getParam(kSavedPoseKey, saved_record)) saved_record_ = ReadSavedPose(saved_record);
   params_.global_frame_id = StripSlash(params_.global_frame_id);
   params_.odom_frame_id = StripSlash(params_.odom_frame_id);
   params_.base_frame_id = StripSlash(params_.base_frame_id);
@@ -68,7 +70,7 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   for (const std::string& key : reader.unusedKeys()) {
     const bool accepted = std::any_of(std::begin(kAcceptedAmclKeys), std::end(kAcceptedAmclKeys),
                                       [&key](const char* k) { return key == k; });
-    const bool plugins = key == kMeasurementPluginsKey ||
+    const bool plugins = key == kMeasurementPluginsKey || key == kSavedPoseKey ||
                          std::any_of(plugin_specs_.begin(), plugin_specs_.end(), [&key](const MeasurementPluginSpec& p) {
                            return key == p.name || key.rfind(p.name + "/", 0) == 0;
                          });
@@ -122,7 +124,7 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     static_map_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.5), &LocalizerNode::requestStaticMap, this);
   }
   set_map_server_ = nh_.advertiseService(kSetMapService, &LocalizerNode::setMapService, this);
-  if (params_.save_pose_rate > 0.0) pose_saver_ = std::make_unique<PoseSaver>(private_nh_);
+  if (params_.save_pose_rate > 0.0) pose_saver_ = makePoseSaver();
 
   ScanQueue::Params queue_params;
   queue_params.target_frame = params_.odom_frame_id;
@@ -210,7 +212,7 @@ void LocalizerNode::reconfigured(TagAmclConfig& config, uint32_t) {
   params_.use_map_topic = next.use_map_topic;  // read at start only
   if (next.save_pose_rate != params_.save_pose_rate) {
     params_.save_pose_rate = next.save_pose_rate;
-    if (params_.save_pose_rate > 0.0 && !pose_saver_) pose_saver_ = std::make_unique<PoseSaver>(private_nh_);
+    if (params_.save_pose_rate > 0.0 && !pose_saver_) pose_saver_ = makePoseSaver();
     if (params_.save_pose_rate <= 0.0) pose_saver_.reset();
   }
   const std::string global = StripSlash(next.global_frame_id), odom = StripSlash(next.odom_frame_id),
@@ -281,16 +283,14 @@ void LocalizerNode::loadMeasurementPlugins(const std::shared_ptr<const Occupancy
 void LocalizerNode::applyStartupPose() {
   // ~initial_pose_* as this node's save_pose_rate left them (not as a launch
   // file set them since): decided at the first scan, against its odometry.
-  const bool saved = params_.has_saved_pose && params_.has_initial_pose &&
-                     params_.saved_pose.x == params_.initial_pose.x &&
-                     params_.saved_pose.y == params_.initial_pose.y &&
-                     params_.saved_pose.yaw == params_.initial_pose.yaw;
+  const bool saved =
+      saved_record_ && params_.has_initial_pose && InitialPoseIsSaved(*saved_record_, params_.initial_pose);
   if (saved && scans_processed_ == 0) {
     resume_pending_ = true;
     pose_saved_ = true;
     ROS_INFO("tag_amcl: a pose saved by a previous run (save_pose_rate) is on the parameter server: (%.3f, %.3f, "
              "%.3f); the first scan's odometry says whether it still holds",
-             params_.initial_pose.x, params_.initial_pose.y, params_.initial_pose.yaw);
+             saved_record_->saved.pose.x, saved_record_->saved.pose.y, saved_record_->saved.pose.yaw);
     publishStatus(ros::Time::now());
     return;
   }
@@ -617,6 +617,11 @@ void LocalizerNode::savePoseIfDue(const ros::Time& stamp, const Pose2& odom_pose
   pose_saver_->save(saved);
 }
 
+std::unique_ptr<PoseSaver> LocalizerNode::makePoseSaver() const {
+  return std::make_unique<PoseSaver>(private_nh_, params_.has_initial_pose ? std::optional<Pose2>(params_.initial_pose)
+                                                                            : std::nullopt);
+}
+
 void LocalizerNode::forgetSavedPose(const std::string& why) {
   // A restart must not resume from a pose the node itself no longer believes.
   if (!pose_saver_ || !pose_saved_) return;
@@ -628,8 +633,9 @@ void LocalizerNode::forgetSavedPose(const std::string& why) {
 
 void LocalizerNode::resumeFromSavedPose(const ros::Time& stamp, const Pose2& odom_pose) {
   resume_pending_ = false;
-  const Pose2 moved = Between(params_.saved_odom, odom_pose);
-  const double elapsed = stamp.toSec() - params_.saved_stamp;
+  const SavedPose saved = saved_record_->saved;
+  const Pose2 moved = Between(saved.odom, odom_pose);
+  const double elapsed = stamp.toSec() - saved.stamp;
   const double distance = std::hypot(moved.x, moved.y);
   // Time that went back is another run (a bag, a simulator); odometry that
   // moved further than the robot can is another odometry (its driver
@@ -639,7 +645,8 @@ void LocalizerNode::resumeFromSavedPose(const ros::Time& stamp, const Pose2& odo
              "not used",
              elapsed, distance);
     forgetSavedPose("saved by another run");
-    params_.has_initial_pose = params_.has_saved_pose = false;  // nor by a later reset or map
+    params_.has_initial_pose = false;  // nor by a later reset or map
+    saved_record_.reset();
     if (params_.global_localization_on_start && localizer_->globalLocalization()) {
       ROS_INFO("tag_amcl: global localization on start");
     } else {
@@ -647,8 +654,8 @@ void LocalizerNode::resumeFromSavedPose(const ros::Time& stamp, const Pose2& odo
     }
     return;
   }
-  const Pose2 carried = params_.saved_pose * moved;
-  localizer_->setPose(carried, params_.initial_covariance);
+  const Pose2 carried = saved.pose * moved;
+  localizer_->setPose(carried, saved.covariance);
   ROS_INFO("tag_amcl: resumed from the pose saved %.1f s ago, carried %.2f m by odometry to (%.3f, %.3f, %.3f)",
            elapsed, distance, carried.x, carried.y, carried.yaw);
 }

@@ -138,18 +138,6 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
   r->get("initial_cov_yy", &cov_yy);
   r->get("initial_cov_aa", &cov_aa);
   p.initial_covariance = Eigen::Vector3d(cov_xx, cov_yy, cov_aa).asDiagonal();
-  p.has_saved_pose = true;
-  for (const char* key : {"saved_pose_stamp", "saved_pose_x", "saved_pose_y", "saved_pose_a", "saved_odom_x",
-                          "saved_odom_y", "saved_odom_a"}) {
-    p.has_saved_pose = p.has_saved_pose && r->has(key);
-  }
-  r->get("saved_pose_x", &p.saved_pose.x);
-  r->get("saved_pose_y", &p.saved_pose.y);
-  r->get("saved_pose_a", &p.saved_pose.yaw);
-  r->get("saved_odom_x", &p.saved_odom.x);
-  r->get("saved_odom_y", &p.saved_odom.y);
-  r->get("saved_odom_a", &p.saved_odom.yaw);
-  r->get("saved_pose_stamp", &p.saved_stamp);
 
   // Checks that span the node's own values.
   for (const auto& e : r->errors()) errors->push_back(e);
@@ -158,9 +146,6 @@ LocalizerNodeParams LoadLocalizerNodeParams(ParamReader* r, std::vector<std::str
     errors->push_back("initial_cov_xx/yy/aa must be >= 0");
   }
   if (!std::isfinite(p.save_pose_rate)) errors->push_back("save_pose_rate must be finite (<= 0: never save)");
-  if (!p.saved_pose.isFinite() || !p.saved_odom.isFinite() || !std::isfinite(p.saved_stamp)) {
-    p.has_saved_pose = false;
-  }
   if (!(p.transform_tolerance >= 0.0)) {
     errors->push_back("transform_tolerance (" + std::to_string(p.transform_tolerance) + ") must be >= 0");
   }

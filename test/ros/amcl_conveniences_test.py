@@ -48,8 +48,7 @@ TRACK_XY = 0.10  # m
 TRACK_YAW = 0.05  # rad
 SHIFT = (2.0, 1.0)  # m: the map frame of step 40 relative to the first
 SAVED_KEYS = ["initial_pose_x", "initial_pose_y", "initial_pose_a", "initial_cov_xx", "initial_cov_yy",
-              "initial_cov_aa", "saved_pose_x", "saved_pose_y", "saved_pose_a", "saved_odom_x", "saved_odom_y",
-              "saved_odom_a", "saved_pose_stamp"]
+              "initial_cov_aa", "saved_pose"]
 TRACKING = LocalizationStatus.TRACKING
 
 
@@ -135,27 +134,31 @@ class AmclConveniencesTest(support.SimNodeTestCase):
     # 20 ---------------------------------------------------------------------------------
     def test_20_save_pose_rate_stores_the_estimate(self):
         # Two saves apart: the node writes at SAVE_RATE while tracking.
-        ok = support.wait_until(lambda: rospy.has_param("/%s/saved_pose_stamp" % NODE), 10.0)
+        ok = support.wait_until(lambda: rospy.has_param("/%s/saved_pose/stamp" % NODE), 10.0)
         self.assertTrue(ok, "nothing saved after 10 s of tracking")
-        first = self.param("saved_pose_stamp")
-        self.assertTrue(support.wait_until(lambda: self.param("saved_pose_stamp") != first, 10.0),
+        first = self.param("saved_pose/stamp")
+        self.assertTrue(support.wait_until(lambda: self.param("saved_pose/stamp") != first, 10.0),
                         "the saved pose is not renewed")
-        # The node writes the keys one by one (the amcl keys last), so a read can
-        # fall between two saves: take the whole namespace in one call and retry
-        # until it is one save, all of its keys those of one published amcl_pose.
+        # The node writes ~saved_pose in one call, then the amcl keys one by one,
+        # so a read can fall between two saves: take the whole namespace in one
+        # call and retry until all of its keys are those of one published amcl_pose.
         def matches(saved, msg):
             p, c = msg.pose.pose, msg.pose.covariance
             return all(abs(a - b) < 1e-9 for a, b in (
                 (saved["initial_pose_x"], p.position.x), (saved["initial_pose_y"], p.position.y),
                 (saved["initial_cov_xx"], c[0]), (saved["initial_cov_yy"], c[7]),
                 (saved["initial_cov_aa"], c[35]))) and \
-                abs(saved["initial_pose_a"] - support.yaw_of(p.orientation)) < 1e-6
+                abs(saved["initial_pose_a"] - support.yaw_of(p.orientation)) < 1e-6 and \
+                all(abs(saved["saved_pose"][k] - saved[amcl]) < 1e-12 for k, amcl in (
+                    ("x", "initial_pose_x"), ("y", "initial_pose_y"), ("a", "initial_pose_a"),
+                    ("cov_xx", "initial_cov_xx"), ("cov_aa", "initial_cov_aa")))
         saved, msg = None, None
         deadline = time.monotonic() + 5.0
         while time.monotonic() < deadline:
             stamps = {support.stamp_key(m.header.stamp): m for m in self.poses.since(0)}
             saved = rospy.get_param("/" + NODE)
-            msg = stamps.get(support.stamp_key(rospy.Time.from_sec(saved.get("saved_pose_stamp", 0.0))))
+            record = saved.get("saved_pose", {})
+            msg = stamps.get(support.stamp_key(rospy.Time.from_sec(record.get("stamp", 0.0))))
             if msg is not None and all(k in saved for k in SAVED_KEYS) and matches(saved, msg):
                 break
             time.sleep(0.05)
@@ -168,8 +171,11 @@ class AmclConveniencesTest(support.SimNodeTestCase):
         self.assertAlmostEqual(saved["initial_cov_yy"], c[7], places=9)
         self.assertAlmostEqual(saved["initial_cov_aa"], c[35], places=9)
         odom = self.sim.odom_by_stamp[support.stamp_key(msg.header.stamp)]
-        self.assertAlmostEqual(saved["saved_odom_x"], odom[0], places=6)
-        self.assertAlmostEqual(saved["saved_odom_y"], odom[1], places=6)
+        self.assertAlmostEqual(saved["saved_pose"]["odom_x"], odom[0], places=6)
+        self.assertAlmostEqual(saved["saved_pose"]["odom_y"], odom[1], places=6)
+        # The pose the amcl keys held before (the previous save): what a restart
+        # accepts from a node killed while writing them.
+        self.assertIn("before_x", saved["saved_pose"])
 
     # 30 ---------------------------------------------------------------------------------
     def test_30_restart_resumes_where_the_robot_is(self):
@@ -177,7 +183,9 @@ class AmclConveniencesTest(support.SimNodeTestCase):
         self.node.process.kill()
         self.node.wait(10.0)
         self.node.stop()
-        saved = (self.param("saved_pose_x"), self.param("saved_pose_y"), self.param("saved_pose_a"))
+        saved = (self.param("saved_pose/x"), self.param("saved_pose/y"), self.param("saved_pose/a"))
+        # As if killed while writing the amcl keys: the heading still the save before.
+        rospy.set_param("/%s/initial_pose_a" % NODE, self.param("saved_pose/before_a"))
         self.sim.wait_sim(4.0)  # the robot drives on while no localizer runs
         status_start, pose_start = self.status.count(), self.poses.count()
         type(self).node = support.NodeProcess(NODE, None, log_dir=self.tmp)  # the parameters as left
@@ -205,7 +213,7 @@ class AmclConveniencesTest(support.SimNodeTestCase):
         self.node.wait(10.0)
         self.node.stop()
         # Saved 100 s "after" now: another timeline (the amcl keys still hold the pose).
-        rospy.set_param("/%s/saved_pose_stamp" % NODE, self.sim.now().to_sec() + 100.0)
+        rospy.set_param("/%s/saved_pose/stamp" % NODE, self.sim.now().to_sec() + 100.0)
         status_start, pose_start = self.status.count(), self.poses.count()
         type(self).node = support.NodeProcess(NODE, None, log_dir=self.tmp)
         self.assertTrue(self.wait_log(r"the saved pose is from another run .*: not used", timeout=30.0),

@@ -23,8 +23,6 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 WORKSPACE = Path(os.environ.get("TAG_AMCL_WS", REPO_ROOT / "build" / ".ws"))
 BIN = WORKSPACE / "devel" / "lib" / "tag_amcl"
 README = REPO_ROOT / "README.md"
-# Written by the node (save_pose_rate), not set by a user.
-NOT_USER_PARAMETERS = re.compile(r"^saved_")
 # Defaults the table gives in words: not compared.
 IN_WORDS = {"unset", "required", "from tf", "none"}
 
@@ -122,8 +120,7 @@ def check_table(rows, declared, name_column=0, default_column=1):
                 problems.append(f"`{name}`: README says {values[min(i, len(values) - 1)]!r}, the node's default is "
                                 f"{declared[name]!r}")
     for name in sorted(set(declared) - documented):
-        if not NOT_USER_PARAMETERS.match(name):
-            problems.append(f"`{name}` is read by the node but not in the README's table")
+        problems.append(f"`{name}` is read by the node but not in the README's table")
     return problems
 
 

@@ -22,6 +22,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "tag_amcl/filter/localizer.h"
@@ -81,6 +82,8 @@ class LocalizerNode {
   void publishStatus(const ros::Time& stamp);
   // save_pose_rate: the estimate to ~initial_pose_* (amcl) and ~saved_* (ours).
   void savePoseIfDue(const ros::Time& stamp, const Pose2& odom_pose);
+  // Its first save records the amcl keys as they are now (the initial pose).
+  std::unique_ptr<PoseSaver> makePoseSaver() const;
   void forgetSavedPose(const std::string& why);
   // First scan after a restart: the saved pose carried by the odometry since it was saved.
   void resumeFromSavedPose(const ros::Time& stamp, const Pose2& odom_pose);
@@ -119,6 +122,7 @@ class LocalizerNode {
   LocalizationState last_state_ = LocalizationState::kUninitialized;
   uint64_t scans_processed_ = 0;
   std::unique_ptr<PoseSaver> pose_saver_;  // save_pose_rate > 0
+  std::optional<SavedPoseRecord> saved_record_;  // ~saved_pose as found at start, until used
   ParamValues param_values_;  // every parameter as loaded, then as reconfigured
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<TagAmclConfig>> reconfigure_server_;

@@ -33,16 +33,9 @@ struct LocalizerNodeParams {
   Eigen::Matrix3d initial_covariance = Eigen::Vector3d(0.25, 0.25, std::pow(M_PI / 12.0, 2)).asDiagonal();
   bool global_localization_on_start = false;  // ours
   // amcl: Hz at which the estimate is stored as ~initial_pose_* / ~initial_cov_*
-  // while TRACKING, so that a restarted node resumes (<= 0: never).
+  // while TRACKING, so that a restarted node resumes (<= 0: never). Beside
+  // them the node writes ~saved_pose (pose_saver.h), read back by the node.
   double save_pose_rate = 0.5;
-  // Written beside them by the node (ours, ~saved_pose_*, ~saved_odom_*): the
-  // saved estimate again, its odometry pose and ROS time. A node restarted
-  // while the robot moved carries the saved pose forward by the odometry
-  // since then, as long as ~initial_pose_* still holds the saved pose (not one
-  // a launch file set since).
-  bool has_saved_pose = false;
-  Pose2 saved_pose, saved_odom;
-  double saved_stamp = 0.0;
   // Beam angles: replace the scan's angle_increment (0: keep). For logs whose
   // LaserScan increment is known wrong (the Freiburg logs: see data README).
   double laser_angle_increment_override = 0.0;

@@ -612,7 +612,9 @@ TEST_F(LocalizerKidnapTest, RecoveryHypothesesFindTheRobotWithoutTags) {
     stamp += 0.1;
     declared = declared || u.kidnap_declared;
     recovered = u.recovered;
-    if (!declared) ASSERT_FALSE(u.recovered);
+    if (!declared) {
+      ASSERT_FALSE(u.recovered);
+    }
   }
   ASSERT_TRUE(declared);
   ASSERT_TRUE(recovered) << localizer.transitionReason();

@@ -121,27 +121,8 @@ TEST_F(LocalizerNodeParamsTest, AmclMapAndSavePoseDefaults) {
   EXPECT_TRUE(l.params.use_map_topic);  // amcl's default is false (static_map); see the header
   EXPECT_FALSE(l.params.first_map_only);
   EXPECT_DOUBLE_EQ(l.params.save_pose_rate, 0.5);  // amcl
-  EXPECT_FALSE(l.params.has_saved_pose);
   EXPECT_FALSE(load("use_map_topic: false\n").params.use_map_topic);
   EXPECT_DOUBLE_EQ(load("save_pose_rate: -1\n").params.save_pose_rate, -1.0);
-}
-
-TEST_F(LocalizerNodeParamsTest, SavedPoseNeedsEveryKey) {
-  const std::string all =
-      "initial_pose_x: 1.0\ninitial_pose_y: 2.0\ninitial_pose_a: 0.5\nsaved_pose_x: 1.0\nsaved_pose_y: 2.0\n"
-      "saved_pose_a: 0.5\nsaved_odom_x: 3.0\nsaved_odom_y: 4.0\nsaved_odom_a: -0.5\nsaved_pose_stamp: 100.5\n";
-  const Loaded l = load(all);
-  EXPECT_TRUE(l.errors.empty()) << Join(l.errors);
-  EXPECT_TRUE(l.unused.empty()) << Join(l.unused);
-  ASSERT_TRUE(l.params.has_saved_pose);
-  EXPECT_DOUBLE_EQ(l.params.saved_odom.x, 3.0);
-  EXPECT_DOUBLE_EQ(l.params.saved_odom.yaw, -0.5);
-  EXPECT_DOUBLE_EQ(l.params.saved_stamp, 100.5);
-  // One key missing, or not finite: no saved pose (the initial pose alone is used).
-  EXPECT_FALSE(load(all.substr(0, all.find("saved_pose_stamp"))).params.has_saved_pose);
-  std::string not_finite = all;
-  not_finite.replace(not_finite.find("saved_odom_y: 4.0"), 17, "saved_odom_y: .nan");
-  EXPECT_FALSE(load(not_finite).params.has_saved_pose);
 }
 
 TEST_F(LocalizerNodeParamsTest, BadValuesAreNamed) {

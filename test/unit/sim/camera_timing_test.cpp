@@ -71,7 +71,9 @@ TEST(CameraTimingTest, StampIsExposurePlusLatencyWithJitterInOrder) {
     EXPECT_EQ(rec.camera_exposures[k], sim.stampAt(0.013 + k / 30.0)) << k;
     const double latency = SimTimeToSeconds(rec.camera_stamps[k] - rec.camera_exposures[k]);
     EXPECT_GE(latency, 0.0);
-    if (k > 0) EXPECT_GT(rec.camera_stamps[k], rec.camera_stamps[k - 1]);
+    if (k > 0) {
+      EXPECT_GT(rec.camera_stamps[k], rec.camera_stamps[k - 1]);
+    }
     sum += latency;
     sum2 += latency * latency;
   }
