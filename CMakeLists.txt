@@ -14,6 +14,7 @@ find_package(catkin REQUIRED COMPONENTS
   rosgraph_msgs visualization_msgs image_transport cv_bridge pluginlib dynamic_reconfigure)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
 pkg_check_modules(APRILTAG REQUIRED apriltag)
@@ -26,34 +27,80 @@ generate_dynamic_reconfigure_options(cfg/TagAmcl.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES tag_amcl_core tag_amcl_ros
+  LIBRARIES tag_amcl_localization tag_amcl_perception tag_amcl_sim tag_amcl_localizer_ros tag_amcl_landmark_ros
+            tag_amcl_ros
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs message_runtime pluginlib
                  dynamic_reconfigure
   DEPENDS EIGEN3)
 
-# ---------------------------------------------------------------------------
-# Core: C++17 + Eigen + OpenCV + yaml-cpp, no ROS headers.
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
-  src/common/*.cpp src/camera/*.cpp src/map/*.cpp src/experiments/*.cpp src/filter/*.cpp src/tags/*.cpp src/features/*.cpp src/sim/*.cpp)
-add_library(tag_amcl_core ${CORE_SOURCES})
-target_include_directories(tag_amcl_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
-  ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS} ${APRILTAG_INCLUDE_DIRS})
-target_link_libraries(tag_amcl_core ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES} ${APRILTAG_LIBRARIES})
+# Libraries, each a set of folders; a library depends only on those above it
+# (docs/architecture.md; test/tools/test_layering.py checks the includes):
+#   tag_amcl_localization  src/{common,map,filter}: the particle filter; no ROS, no OpenCV
+#   tag_amcl_perception    src/{camera,tags,features}: cameras, AprilTags, landmarks (OpenCV, libapriltag)
+#   tag_amcl_sim           src/{sim,experiments}: the simulator and the experiments, no ROS
+#   tag_amcl_localizer_ros the filter node's ROS shell (LOCALIZER_ROS_NAMES)
+#   tag_amcl_landmark_ros  the landmark plugin's ROS parts (parameters, rviz clouds)
+#   tag_amcl_ros           the other ROS shells (tag localizer, simulator node, bags)
+# tag_amcl_node links only the first and the fourth: no OpenCV, no simulator.
+# Shared libraries record only what they use, so a program loads no more,
+# and must name everything they use (a plugin missing a library would fail
+# only when the node loads it).
+set(CMAKE_SHARED_LINKER_FLAGS "${CMAKE_SHARED_LINKER_FLAGS} -Wl,--as-needed -Wl,--no-undefined")
+set(CMAKE_EXE_LINKER_FLAGS "${CMAKE_EXE_LINKER_FLAGS} -Wl,--as-needed")
+
+file(GLOB LOCALIZATION_SOURCES CONFIGURE_DEPENDS src/common/*.cpp src/map/*.cpp src/filter/*.cpp)
+add_library(tag_amcl_localization ${LOCALIZATION_SOURCES})
+target_include_directories(tag_amcl_localization PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
+target_link_libraries(tag_amcl_localization ${YAML_CPP_LIBRARIES} PNG::PNG)
 # No fused multiply-add contraction: results must not depend on -march (same
 # seed, same numbers) and the SIMD sensor loop must match the scalar one.
-target_compile_options(tag_amcl_core PRIVATE -ffp-contract=off)
+target_compile_options(tag_amcl_localization PRIVATE -ffp-contract=off)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # The AVX2 sensor loop is chosen at run time, so the build stays baseline x86-64.
   set_source_files_properties(src/filter/endpoint_term_sum_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-  target_compile_definitions(tag_amcl_core PRIVATE TAG_AMCL_WITH_AVX2)
+  target_compile_definitions(tag_amcl_localization PRIVATE TAG_AMCL_WITH_AVX2)
 endif()
 
+file(GLOB PERCEPTION_SOURCES CONFIGURE_DEPENDS src/camera/*.cpp src/tags/*.cpp src/features/*.cpp)
+add_library(tag_amcl_perception ${PERCEPTION_SOURCES})
+target_include_directories(tag_amcl_perception PUBLIC ${OpenCV_INCLUDE_DIRS} ${APRILTAG_INCLUDE_DIRS})
+target_link_libraries(tag_amcl_perception tag_amcl_localization opencv_core opencv_imgproc opencv_calib3d
+  ${APRILTAG_LIBRARIES})
+target_compile_options(tag_amcl_perception PRIVATE -ffp-contract=off)
+
+file(GLOB SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp src/experiments/*.cpp)
+add_library(tag_amcl_sim ${SIM_SOURCES})
+target_link_libraries(tag_amcl_sim tag_amcl_perception ${OpenCV_LIBS})
+target_compile_options(tag_amcl_sim PRIVATE -ffp-contract=off)
+
 # ---------------------------------------------------------------------------
-# ROS shells.
+# ROS shells (src/ros), by name: the filter node's, the landmark plugin's, the rest.
+set(LOCALIZER_ROS_NAMES localizer_node localizer_node_params config_values map_to_odom_stamps
+  measurement_plugin_list message_checks msg_conversion param_reader pose_saver scan_fit_cloud scan_queue)
+set(LANDMARK_ROS_NAMES landmark_clouds landmark_plugin_params)
+foreach(part LOCALIZER LANDMARK)
+  set(${part}_ROS_SOURCES "")
+  foreach(name ${${part}_ROS_NAMES})
+    list(APPEND ${part}_ROS_SOURCES src/ros/${name}.cpp)
+  endforeach()
+endforeach()
+add_library(tag_amcl_localizer_ros ${LOCALIZER_ROS_SOURCES})
+target_include_directories(tag_amcl_localizer_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(tag_amcl_localizer_ros tag_amcl_localization ${roscpp_LIBRARIES} ${tf2_ros_LIBRARIES}
+  ${diagnostic_updater_LIBRARIES} ${dynamic_reconfigure_LIBRARIES} ${pluginlib_LIBRARIES})
+add_dependencies(tag_amcl_localizer_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg
+  ${catkin_EXPORTED_TARGETS})
+
+add_library(tag_amcl_landmark_ros ${LANDMARK_ROS_SOURCES})
+target_link_libraries(tag_amcl_landmark_ros tag_amcl_localizer_ros tag_amcl_perception)
+
 file(GLOB ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
+foreach(name ${LOCALIZER_ROS_NAMES} ${LANDMARK_ROS_NAMES})
+  list(FILTER ROS_SOURCES EXCLUDE REGEX "/src/ros/${name}\\.cpp$")
+endforeach()
 add_library(tag_amcl_ros ${ROS_SOURCES})
 target_include_directories(tag_amcl_ros PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(tag_amcl_ros tag_amcl_core ${catkin_LIBRARIES})
+target_link_libraries(tag_amcl_ros tag_amcl_landmark_ros tag_amcl_sim ${catkin_LIBRARIES})
 add_dependencies(tag_amcl_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 # Every src/nodes/<program>_main.cpp is one program.
@@ -63,7 +110,11 @@ foreach(main_source ${NODE_MAINS})
   get_filename_component(main_name ${main_source} NAME_WE)
   string(REGEX REPLACE "_main$" "" program ${main_name})
   add_executable(${program} ${main_source})
-  target_link_libraries(${program} tag_amcl_ros)
+  if(program STREQUAL "tag_amcl_node")
+    target_link_libraries(${program} tag_amcl_localizer_ros)
+  else()
+    target_link_libraries(${program} tag_amcl_ros)
+  endif()
   list(APPEND PROGRAMS ${program})
 endforeach()
 
@@ -76,12 +127,12 @@ file(GLOB PLUGIN_SOURCES CONFIGURE_DEPENDS src/plugins/*.cpp)
 set(PLUGIN_LIBRARIES "")
 if(PLUGIN_SOURCES)
   add_library(tag_amcl_plugins ${PLUGIN_SOURCES})
-  target_link_libraries(tag_amcl_plugins tag_amcl_ros)
+  target_link_libraries(tag_amcl_plugins tag_amcl_landmark_ros ${cv_bridge_LIBRARIES} ${image_transport_LIBRARIES})
   list(APPEND PLUGIN_LIBRARIES tag_amcl_plugins)
 endif()
 if(CATKIN_ENABLE_TESTING)
   add_library(tag_amcl_example_plugin test/plugins/example_measurement_model.cpp)
-  target_link_libraries(tag_amcl_example_plugin tag_amcl_ros)
+  target_link_libraries(tag_amcl_example_plugin tag_amcl_localizer_ros)
 endif()
 
 # ---------------------------------------------------------------------------
@@ -97,7 +148,7 @@ foreach(bench_source ${BENCHMARK_SOURCES})
   if(bench_name MATCHES "_clouds?_bench$")
     target_link_libraries(${bench_name} tag_amcl_ros)
   else()
-    target_link_libraries(${bench_name} tag_amcl_core)
+    target_link_libraries(${bench_name} tag_amcl_sim)
   endif()
 endforeach()
 # Our nearest-neighbour search, voxel cells and landmark clustering against
@@ -112,13 +163,14 @@ if(PCL_FOUND)
   target_compile_definitions(pcl_comparison_bench PRIVATE ${PCL_DEFINITIONS})
   # The association's Mahalanobis forms as the core computes them (no FMA contraction).
   target_compile_options(pcl_comparison_bench PRIVATE -ffp-contract=off)
-  target_link_libraries(pcl_comparison_bench tag_amcl_core ${PCL_LIBRARIES})
+  target_link_libraries(pcl_comparison_bench tag_amcl_sim ${PCL_LIBRARIES})
   message(STATUS "tag_amcl: PCL ${PCL_VERSION} found: pcl_comparison_bench is built")
 else()
   message(STATUS "tag_amcl: PCL not found: pcl_comparison_bench is not built (make pcl-bench installs it)")
 endif()
 
-install(TARGETS tag_amcl_core tag_amcl_ros ${PLUGIN_LIBRARIES} ${PROGRAMS}
+install(TARGETS tag_amcl_localization tag_amcl_perception tag_amcl_sim tag_amcl_localizer_ros tag_amcl_landmark_ros
+  tag_amcl_ros ${PLUGIN_LIBRARIES} ${PROGRAMS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

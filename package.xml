@@ -37,6 +37,7 @@
   <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
+  <depend>libpng-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>apriltag</depend>
   <depend>rviz</depend>

@@ -40,7 +40,7 @@
 #include "tag_amcl/sim/camera_renderer.h"
 #include "tag_amcl/sim/pose3.h"
 #include "tag_amcl/sim/scenario_loader.h"
-#include "tag_amcl/sim/tag_family.h"
+#include "tag_amcl/tags/tag_family.h"
 #include "tag_amcl/sim/world.h"
 #include "tag_amcl/tags/apriltag_detector.h"
 #include "tag_amcl/tags/tag_pose_estimator.h"

@@ -5,6 +5,9 @@ global_frame_id: map
 base_frame_id: base_link
 image_transport: raw       # raw | compressed (<image>/compressed)
 tf_timeout: 0.2            # s to wait for the camera mount at the image stamp
+# Frames decoded per second of image time while tag_amcl_node tracks and
+# wants no seed (its ~status); every frame otherwise. <= 0: every frame.
+tracking_detection_rate: 2.0
 
 # libapriltag detector (its own names and meanings). 1.5 / 0.8 instead of
 # libapriltag's 2 / 0: measured on noisy C920 frames (docs/tags.md): the blur

@@ -24,6 +24,7 @@ uint32 scored_beams     # beams the laser model scored at the last filter update
 float64 scan_support    # fraction of the scored beams that reach the map (1 - share ending short: clutter)
 bool recovery_active    # recovery hypotheses are searching beside the tracked set (KIDNAPPED)
 uint32 inconsistent_seeds  # tag seeds in a row that disagreed with the estimate
+bool seed_wanted        # seeds matter now: the next would replace the set (not TRACKING, ~reseed_from_tags), or the last disagreed
 float64 camera_time_offset  # s added to tag seed stamps for the odometry lookup (the estimate once it reports, else the parameter)
 bool camera_time_offset_estimated  # the estimator (seed yaw residuals vs yaw rate while TRACKING) reports
 float64 camera_time_offset_estimate  # s, its estimate (0 until it reports)

@@ -41,7 +41,7 @@ ROS_PACKAGES=(
   python3-diagnostic-msgs python3-tf2-msgs libtf2-msgs-dev python3-std-srvs
   python3-tf2-ros
   # math, images, config
-  libeigen3-dev libopencv-dev libyaml-cpp-dev libapriltag-dev
+  libeigen3-dev libopencv-dev libyaml-cpp-dev libapriltag-dev libpng-dev
   libcv-bridge-dev libimage-transport-dev image-transport-tools
   # rviz and its panel plugin
   rviz librviz-dev qtbase5-dev

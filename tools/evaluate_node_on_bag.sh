@@ -20,8 +20,9 @@
 # (tools/relations_error.py --max-dt 0.0005), the CPU seconds and peak RSS.
 # Two trajectories are scored: tf's map -> base_link at each scan stamp (the
 # headline figure: what any tf consumer sees) and the node's own estimate
-# per scan (see tools/record_trajectory.py: tf post-dating by
-# transform_tolerance makes the first lag one correction behind).
+# per scan (see tools/record_trajectory.py: with map -> odom also sent at the
+# scan's stamp the two agree; a localizer that only post-dates it, as amcl,
+# makes the first lag one correction behind).
 #
 # The workspace is TAG_AMCL_WS (default build/.ws of the repository); build
 # it first (scripts/build.sh). Outputs (trajectory.csv, node and tool logs,
@@ -232,7 +233,7 @@ WARNS=$(grep -c "WARN" "$OUT_DIR/node.log" || true)
   "$PY" "$ROOT/tools/relations_error.py" --max-dt 0.0005 --json "$OUT_DIR/relations.json" \
     "$OUT_DIR/trajectory.csv" "$CASE_DIR/$RELATIONS"
   echo "== relations error of the node's estimate at each scan (map -> odom published for that"
-  echo "   scan, at stamp + transform_tolerance $TOLERANCE s, times odom -> base_link; what the offline tool records):"
+  echo "   scan, at stamp + transform_tolerance $TOLERANCE s - 1 us, times odom -> base_link; what the offline tool records):"
   "$PY" "$ROOT/tools/relations_error.py" --max-dt 0.0005 --json "$OUT_DIR/relations_estimate.json" \
     "$OUT_DIR/trajectory_estimate.csv" "$CASE_DIR/$RELATIONS" || true
   echo "node CPU time: $CPU_S s (user $UTIME_S s)"

@@ -14,14 +14,17 @@ older than the first map -> odom is given up at once (tf does not
 extrapolate into the past). Scans whose pose cannot be found are counted and
 skipped, never written with a made-up pose.
 
-What the main CSV measures: the pose a tf consumer gets at the scan's stamp.
-Like ROS amcl, the localizer post-dates map -> odom by its
-transform_tolerance, so at a scan's stamp tf interpolates between the
-corrections published for *earlier* scans: the correction computed from this
-very scan is not in it. With ~estimate_output set, a second CSV (same format)
-holds the localizer's own estimate at each scan: map -> odom at
-stamp + ~transform_tolerance (the transform published for this scan)
-composed with odom -> base_link at the stamp.
+What the main CSV measures: the pose a tf consumer gets at the scan's stamp
+once the localizer has processed that scan. A localizer sends map -> odom
+for a scan last at stamp + transform_tolerance (amcl, Beluga) or just short
+of it (tag_amcl: 1 us, see include/tag_amcl/ros/map_to_odom_stamps.h), so
+the recorder first waits until tf reaches stamp + ~transform_tolerance - 1 us,
+then looks up at the stamp. For amcl, which sends only the post-dated
+transform, tf then interpolates between the corrections of earlier scans
+and this one; tag_amcl also sends it at the scan's stamp, so the lookup
+returns this scan's correction. With ~estimate_output set, a second CSV
+(same format) holds the localizer's own estimate at each scan: map -> odom
+at that post-dated stamp composed with odom -> base_link at the stamp.
 
 Rows are written by a worker thread in arrival order and line-flushed. On
 shutdown (SIGINT, rosnode kill) the scans still queued are resolved from the
@@ -36,7 +39,7 @@ Parameters:
   ~cache_time           s of tf history kept, default 600 (a backlog must not outlive it)
   ~estimate_output      optional second CSV, see above
   ~odom_frame           default "odom" (for ~estimate_output)
-  ~transform_tolerance  s, default 0.1: the localizer's post-dating (for ~estimate_output)
+  ~transform_tolerance  s, default 0.1: the localizer's post-dating
 """
 
 import collections
@@ -94,7 +97,8 @@ class TrajectoryRecorder:
         self.base_frame = rospy.get_param("~base_frame", "base_link").lstrip("/")
         self.odom_frame = rospy.get_param("~odom_frame", "odom").lstrip("/")
         self.timeout = float(rospy.get_param("~timeout", 2.0))
-        self.postdate = rospy.Duration.from_sec(float(rospy.get_param("~transform_tolerance", 0.1)))
+        # The last stamp a localizer sends a scan's map -> odom at (see above).
+        self.postdate = rospy.Duration.from_sec(max(0.0, float(rospy.get_param("~transform_tolerance", 0.1)) - 1e-6))
         cache_time = float(rospy.get_param("~cache_time", 600.0))
         self.estimate_output = rospy.get_param("~estimate_output", "")
 
@@ -145,7 +149,8 @@ class TrajectoryRecorder:
         deadline = arrival + self.timeout
         if draining:
             deadline = min(deadline, time.monotonic())  # no new tf arrives any more
-        transform = self._lookup(self.global_frame, self.base_frame, stamp, deadline)
+        correction = self._lookup(self.global_frame, self.odom_frame, stamp + self.postdate, deadline)
+        transform = self._lookup(self.global_frame, self.base_frame, stamp, deadline) if correction else None
         if transform is None:
             self.failed += 1
             if self.failed == 1 or self.failed % 100 == 0:
@@ -156,8 +161,6 @@ class TrajectoryRecorder:
         self._write(self.csv, stamp, planar(transform))
         self.written += 1
         if self.estimate_csv is not None:
-            correction = self._lookup(self.global_frame, self.odom_frame, stamp + self.postdate,
-                                      deadline)
             odom = self._lookup(self.odom_frame, self.base_frame, stamp, deadline)
             if correction is not None and odom is not None:
                 self._write(self.estimate_csv, stamp, compose(planar(correction), planar(odom)))

@@ -12,7 +12,7 @@
 
 Each second (wall): RSS (VmRSS) and CPU seconds (utime + stime) of every
 node, the scans seen on /scan and those processed (a map -> odom stamped
-scan + transform_tolerance), ROS time. Checked: RSS growth after the first
+with the scan's stamp), ROS time. Checked: RSS growth after the first
 10 simulated minutes (MiB per simulated hour, least squares), CPU per
 processed scan (first vs last 10 % of the run), scans dropped while the
 node had an estimate, every kidnap KIDNAPPED within 30 s and TRACKING near
@@ -120,7 +120,7 @@ def soak_scenario(hours, directory):
 class Monitor:
     """Counts and logs what the nodes publish (a rospy node in this process)."""
 
-    def __init__(self, tolerance, truth):
+    def __init__(self, truth):
         import rospy
         from geometry_msgs.msg import PoseWithCovarianceStamped
         from nav_msgs.msg import Odometry
@@ -129,7 +129,6 @@ class Monitor:
         from tf2_msgs.msg import TFMessage
         self.rospy = rospy
         self.lock = threading.Lock()
-        self.tolerance = tolerance
         self.scans = {}  # stamp ns -> had an estimate when it came (a pose was published before)
         self.processed = set()
         self.have_estimate = False
@@ -154,7 +153,7 @@ class Monitor:
         with self.lock:
             for t in msg.transforms:
                 if t.child_frame_id.lstrip("/") == "odom":
-                    self.processed.add(t.header.stamp.to_nsec() - int(round(self.tolerance * 1e9)))
+                    self.processed.add(t.header.stamp.to_nsec())  # one is the scan's stamp
 
     def _pose(self, msg):
         p = msg.pose.pose.position
@@ -339,7 +338,7 @@ def run_sim(args):
         system.node("tag_amcl", "tag_amcl_node", amcl)
         system.node("tag_localizer", "tag_localizer_node", tags, ["image:=camera/image_raw"])
         rospy.init_node("soak_monitor", disable_signals=True)
-        monitor = Monitor(amcl.get("transform_tolerance", 0.1), truth=True)
+        monitor = Monitor(truth=True)
         wait_subscribed("/tag_amcl", ["/scan", "/tf", "/tf_static"])
         wait_subscribed("/tag_localizer", ["/camera/image_raw"])
         system.node("tag_amcl_sim", "tag_amcl_sim_node",
@@ -383,7 +382,7 @@ def run_intel(args):
     try:
         system.node("tag_amcl", "tag_amcl_node", params)
         rospy.init_node("soak_monitor", disable_signals=True)
-        monitor = Monitor(params.get("transform_tolerance", 0.1), truth=False)
+        monitor = Monitor(truth=False)
         wait_subscribed("/tag_amcl", ["/scan", "/tf", "/tf_static"])
         nodes = ["tag_amcl"]
         samples, stop = [], threading.Event()

@@ -3,7 +3,7 @@
 # (Geyer & Daniilidis 2000; Mei & Rives 2007) - the model of Mei's
 # omnidirectional calibration toolbox and OpenCV's cv::omnidir.
 #
-# Frames (tag_amcl/sim/omni_camera_model.h): omnicam_link at the mirror's
+# Frames (tag_amcl/camera/omni_camera_model.h): omnicam_link at the mirror's
 # focus, axes as base_link (x forward, y left, z up = the mirror axis). The
 # image is the view from above: forward is +u (right), left is -v (up); a
 # world point at azimuth a (counter-clockwise from x) lies on the radial line

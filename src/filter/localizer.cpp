@@ -160,9 +160,7 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
   // Anything but TRACKING: GLOBAL lasts only until the next scan, after
   // which a uniform search (global localization, the kidnap fallback) is
   // CONVERGING, and a seed must end it rather than be compared with it.
-  const bool replace = reseed_requested_ || !has_estimate_ ||
-                       state_ != LocalizationState::kTracking;
-  if (replace) {
+  if (seedReplacesSet()) {
     const LocalizationState before = state_;
     setPose(seed_now, covariance, p.seed_particles);
     filter_.setParticleCeiling(p.seed_particles);

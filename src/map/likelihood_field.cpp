@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
+
+#include "tag_amcl/map/distance_transform.h"
 
 namespace tag_amcl {
 
@@ -19,29 +20,24 @@ LikelihoodField::LikelihoodField(const OccupancyMap& map, double max_distance)
   codes_.assign(static_cast<size_t>(width_) * height_ + 1, max_code_);
   if (width_ == 0 || height_ == 0) return;
 
-  // distanceTransform measures to the nearest zero pixel: occupied cells -> 0.
-  cv::Mat not_occupied(height_, width_, CV_8U);
+  std::vector<uint8_t> occupied(static_cast<size_t>(width_) * height_);
   bool any_occupied = false;
   for (int j = 0; j < height_; ++j) {
     for (int i = 0; i < width_; ++i) {
       const bool occ = map.isOccupied(i, j);
       any_occupied |= occ;
-      not_occupied.at<uint8_t>(j, i) = occ ? 0 : 255;
+      occupied[static_cast<size_t>(j) * width_ + i] = occ;
     }
   }
   if (!any_occupied) return;  // every cell stays at max distance
-  cv::Mat distance_cells;
-  cv::distanceTransform(not_occupied, distance_cells, cv::DIST_L2, cv::DIST_MASK_PRECISE,
-                        CV_32F);
   const double quanta_per_cell = map.resolution() / kQuantumMetres;
-  for (int j = 0; j < height_; ++j) {
-    const float* row = distance_cells.ptr<float>(j);
+  EuclideanDistanceTransform(occupied, width_, height_, [&](int j, const float* row) {
     uint16_t* out = &codes_[static_cast<size_t>(j) * width_];
     for (int i = 0; i < width_; ++i) {
       const double q = std::min<double>(row[i] * quanta_per_cell, max_code_);
       out[i] = static_cast<uint16_t>(q + 0.5);  // q >= 0: rounds like lround, 5x faster
     }
-  }
+  });
 }
 
 double LikelihoodField::distanceAt(double wx, double wy) const {

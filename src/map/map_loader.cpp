@@ -8,13 +8,12 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <vector>
 
 #include "tag_amcl/common/format_number.h"
 #include "tag_amcl/common/yaml_file.h"
+#include "tag_amcl/map/map_image.h"
 
 namespace tag_amcl {
 namespace {
@@ -222,37 +221,20 @@ OccupancyMap LoadMapFromYaml(const std::string& yaml_path) {
                         std::to_string(header_height) + " cells, more than " + FormatNumber(kMaxMapCells) +
                         " (a map of that size does not fit in memory with its likelihood field)");
   }
-  cv::Mat raw;
+  MapImage image;
   try {
-    raw = cv::imread(image_path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    Fail(yaml_path, "image '" + image_path + "' cannot be decoded: " + e.err);
+    image = ReadMapImage(image_path);
+  } catch (const std::runtime_error& e) {
+    Fail(yaml_path, "image '" + image_path + "' " + e.what());
   }
-  if (raw.empty()) Fail(yaml_path, "image '" + image_path + "' is not a readable image");
-  if (static_cast<double>(raw.cols) * raw.rows > kMaxMapCells) {
-    Fail(yaml_path, "image '" + image_path + "' is " + std::to_string(raw.cols) + "x" + std::to_string(raw.rows) +
-                        " cells, more than " + FormatNumber(kMaxMapCells));
+  if (static_cast<double>(image.width) * image.height > kMaxMapCells) {
+    Fail(yaml_path, "image '" + image_path + "' is " + std::to_string(image.width) + "x" +
+                        std::to_string(image.height) + " cells, more than " + FormatNumber(kMaxMapCells));
   }
-  if (raw.depth() != CV_8U) Fail(yaml_path, "image '" + image_path + "' must have 8-bit pixels");
-
-  cv::Mat gray;
-  cv::Mat alpha;
-  switch (raw.channels()) {
-    case 1: gray = raw; break;
-    case 3: cv::cvtColor(raw, gray, cv::COLOR_BGR2GRAY); break;
-    case 4:
-      cv::cvtColor(raw, gray, cv::COLOR_BGRA2GRAY);
-      cv::extractChannel(raw, alpha, 3);
-      break;
-    default: Fail(yaml_path, "image '" + image_path + "' has an unsupported channel count");
-  }
-  // map_server averages channels; cvtColor weights them. For the gray maps
-  // in use both agree; colour maps differ slightly and that is accepted.
-  if (!gray.isContinuous()) gray = gray.clone();
-  if (!alpha.empty() && !alpha.isContinuous()) alpha = alpha.clone();
-  if (gray.cols == 0 || gray.rows == 0) Fail(yaml_path, "image '" + image_path + "' is empty");
-  return MapFromImage(gray.data, gray.cols, gray.rows, static_cast<int>(gray.step[0]), meta,
-                      !alpha.empty(), alpha.empty() ? nullptr : alpha.data);
+  // map_server averages colour channels; the weights here are cvtColor's (as
+  // before this reader). For the gray maps in use both agree.
+  return MapFromImage(image.gray.data(), image.width, image.height, image.width, meta, !image.alpha.empty(),
+                      image.alpha.empty() ? nullptr : image.alpha.data());
 }
 
 }  // namespace tag_amcl

@@ -65,6 +65,12 @@ diagnostic_msgs::KeyValue Value(const char* key, double value) {
 
 class LandmarkMeasurementModel : public MeasurementModel {
  public:
+  std::string parameterDefaultsYaml() const override {
+    ValueParamReader defaults({}, "defaults");
+    std::vector<std::string> errors;
+    LoadLandmarkPluginParams(&defaults, &errors, "");
+    return ParamValuesYaml("landmark_plugin", defaults.values());
+  }
   void initialize(const std::string& name, ros::NodeHandle nh, ros::NodeHandle private_nh,
                   std::shared_ptr<const OccupancyMap> map) override {
     name_ = name;

@@ -9,6 +9,7 @@
 
 #include "tag_amcl/map/map_loader.h"
 #include "tag_amcl/ros/config_values.h"
+#include "tag_amcl/ros/map_to_odom_stamps.h"
 #include "tag_amcl/ros/message_checks.h"
 #include "tag_amcl/ros/msg_conversion.h"
 #include "tag_amcl/ros/node_constants.h"
@@ -50,6 +51,7 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   params_ = LoadLocalizerNodeParams(&reader, &errors);
   if (!errors.empty()) throw std::runtime_error("invalid parameters: " + JoinErrors(errors));
   param_values_ = reader.values();
+  map_to_odom_stamps_.setTolerance(params_.transform_tolerance);
   XmlRpc::XmlRpcValue saved_record;
   if (private_nh_.getParam(kSavedPoseKey, saved_record)) saved_record_ = ReadSavedPose(saved_record);
   params_.global_frame_id = StripSlash(params_.global_frame_id);
@@ -93,7 +95,13 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   }
 
   tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
-  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
+  // tf arrives on this node's own callback queue, not on a thread of its own
+  // (which would wake every 10 ms): each new transform may release the scans
+  // waiting for it, at once and in stamp order, without polling.
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_, /*spin_thread=*/false);
+  tf_changed_ = tf_buffer_->_addTransformsChangedListener([this] {
+    if (scan_queue_ && !scan_queue_->empty()) processPendingScans();
+  });
 
   pose_publisher_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>(kPoseTopic, 2, true);
   particle_publisher_ = nh_.advertise<geometry_msgs::PoseArray>(kParticleCloudTopic, 2, true);
@@ -131,7 +139,9 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   queue_params.timeout = params_.scan_tf_timeout;
   scan_queue_ = std::make_unique<ScanQueue>(queue_params);
   scan_subscriber_ = nh_.subscribe(kScanTopic, 100, &LocalizerNode::scanReceived, this);
-  scan_poll_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.01), &LocalizerNode::pollPendingScans,
+  // Only for scans whose tf never comes (dropped after scan_tf_timeout):
+  // arriving tf releases the others.
+  scan_poll_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.25), &LocalizerNode::pollPendingScans,
                                            this, /*oneshot=*/false, /*autostart=*/false);
 
   initial_pose_subscriber_ =
@@ -206,6 +216,7 @@ void LocalizerNode::reconfigured(TagAmclConfig& config, uint32_t) {
   if (changes.empty()) return;
   params_.localizer = localizer_ ? localizer_->params() : next.localizer;
   params_.transform_tolerance = next.transform_tolerance;
+  map_to_odom_stamps_.setTolerance(params_.transform_tolerance);
   params_.tf_broadcast = next.tf_broadcast;
   params_.gui_publish_rate = next.gui_publish_rate;
   params_.first_map_only = next.first_map_only;
@@ -520,7 +531,10 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
     }
   }
   if (localizer_->hasEstimate()) publishMapToOdom(stamp);
-  if (update.filter_updated || localizer_->state() != last_state_) publishStatus(stamp);
+  // Also when seed_wanted turns: a tag localizer at its tracking rate waits for it.
+  if (update.filter_updated || localizer_->state() != last_state_ || localizer_->wantsSeed() != last_seed_wanted_) {
+    publishStatus(stamp);
+  }
 }
 
 void LocalizerNode::publishEstimate(const ros::Time& stamp, bool particles_changed) {
@@ -547,12 +561,16 @@ void LocalizerNode::publishEstimate(const ros::Time& stamp, bool particles_chang
 void LocalizerNode::publishMapToOdom(const ros::Time& stamp) {
   if (!params_.tf_broadcast) return;
   geometry_msgs::TransformStamped tf;
-  // Post-dated, as amcl: the transform stays valid until the next scan.
-  tf.header.stamp = stamp + ros::Duration(params_.transform_tolerance);
   tf.header.frame_id = params_.global_frame_id;
   tf.child_frame_id = params_.odom_frame_id;
   tf.transform = ToTransformMsg(localizer_->mapToOdom());
-  tf_broadcaster_.sendTransform(tf);
+  // At the scan's stamp and post-dated (map_to_odom_stamps.h), in one message.
+  std::vector<geometry_msgs::TransformStamped> transforms;
+  for (const ros::Time& at : map_to_odom_stamps_.next(stamp)) {
+    tf.header.stamp = at;
+    transforms.push_back(tf);
+  }
+  if (!transforms.empty()) tf_broadcaster_.sendTransform(transforms);
 }
 
 void LocalizerNode::publishStatus(const ros::Time& stamp) {
@@ -587,6 +605,7 @@ void LocalizerNode::publishStatus(const ros::Time& stamp) {
   status.w_fast = localizer_->wFast();
   status.last_seed_age = last_seed_stamp_.isZero() ? -1.0 : std::max(0.0, SecondsAfter(stamp, last_seed_stamp_));
   status.update_count = localizer_->updateCount();
+  status.seed_wanted = last_seed_wanted_ = localizer_->wantsSeed();
   status.reason = localizer_->transitionReason();
   status.scan_fit = last_consistency_.fitFraction();
   status.scan_conflict = last_consistency_.conflict();
@@ -833,6 +852,7 @@ bool LocalizerNode::reseedService(std_srvs::Trigger::Request&, std_srvs::Trigger
     return true;
   }
   localizer_->requestReseed();
+  publishStatus(ros::Time::now());  // seed_wanted: a tag localizer at a low rate goes to full rate
   res.success = true;
   res.message = "the next tag seed replaces the particle set";
   ROS_INFO("tag_amcl: %s", res.message.c_str());
@@ -853,6 +873,7 @@ void LocalizerNode::resetAfterTimeJump() {
            last_clock_.toSec(), ros::Time::now().toSec());
   last_time_jump_ = ros::WallTime::now();
   tf_buffer_->clear();
+  map_to_odom_stamps_.clear();
   scan_queue_->clear();
   laser_mounts_.clear();
   last_scan_stamp_ = ros::Time();

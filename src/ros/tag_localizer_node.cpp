@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "tag_amcl/ros/image_checks.h"
 #include "tag_amcl/ros/message_checks.h"
 #include "tag_amcl/ros/msg_conversion.h"
 #include "tag_amcl/ros/node_constants.h"
@@ -48,6 +49,9 @@ TagLocalizerNode::TagLocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_n
   }
   if (tag_map_.empty()) throw std::runtime_error("~tag_map: " + params_.tag_map + " lists no tags");
 
+  schedule_ = DetectionSchedule(params_.tracking_detection_rate);
+  status_subscriber_ = nh_.subscribe(kLocalizerStatusTopic, 1, &TagLocalizerNode::statusReceived, this);
+
   tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
 
@@ -73,6 +77,30 @@ TagLocalizerNode::TagLocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_n
   ROS_INFO("tag_localizer: %zu tags from %s; images on %s (%s), calibration on %s", tag_map_.size(),
            params_.tag_map.c_str(), image_topic.c_str(), params_.image_transport.c_str(),
            info_topic.c_str());
+  if (params_.tracking_detection_rate > 0.0) {
+    ROS_INFO("tag_localizer: every frame decoded while %s wants a seed, %.1f per second while it tracks",
+             status_subscriber_.getTopic().c_str(), params_.tracking_detection_rate);
+  }
+}
+
+void TagLocalizerNode::statusReceived(const tag_amcl::LocalizationStatusConstPtr& msg) {
+  status_seen_ = true;
+  seed_wanted_ = msg->seed_wanted;
+}
+
+bool TagLocalizerNode::frameWanted(const ros::Time& stamp) {
+  const uint32_t listeners = seed_publisher_.getNumSubscribers() + detections_publisher_.getNumSubscribers() +
+                             stations_publisher_.getNumSubscribers() + marker_publisher_.getNumSubscribers() +
+                             detection_image_publisher_.getNumSubscribers();
+  schedule_.setFilterState(status_seen_ && status_subscriber_.getNumPublishers() > 0, seed_wanted_);
+  const char* mode = listeners == 0 ? "idle: nothing subscribes to the seeds or detections; frames skipped"
+                     : schedule_.fullRate() ? "every frame decoded"
+                                            : "the filter tracks: frames decoded at tracking_detection_rate";
+  if (mode != mode_) {
+    ROS_INFO("tag_localizer: %s", mode);
+    mode_ = mode;
+  }
+  return listeners > 0 && schedule_.decode(stamp.toSec());
 }
 
 void TagLocalizerNode::cameraInfoReceived(const sensor_msgs::CameraInfoConstPtr& msg) {
@@ -107,6 +135,7 @@ void TagLocalizerNode::cameraInfoReceived(const sensor_msgs::CameraInfoConstPtr&
 
 void TagLocalizerNode::imageReceived(const sensor_msgs::ImageConstPtr& msg) {
   const ros::WallTime started = ros::WallTime::now();
+  if (!frameWanted(msg->header.stamp)) return;
   const std::string problem = ImageProblem(*msg);
   if (!problem.empty()) {
     if (input_problems_.shouldLog(problem)) {
@@ -128,6 +157,7 @@ void TagLocalizerNode::imageReceived(const sensor_msgs::ImageConstPtr& msg) {
 
 void TagLocalizerNode::compressedImageReceived(const sensor_msgs::CompressedImageConstPtr& msg) {
   const ros::WallTime started = ros::WallTime::now();
+  if (!frameWanted(msg->header.stamp)) return;
   const std::string problem = CompressedImageProblem(*msg);
   if (!problem.empty()) {
     if (input_problems_.shouldLog(problem)) {

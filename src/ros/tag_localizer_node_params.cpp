@@ -1,5 +1,7 @@
 #include "tag_amcl/ros/tag_localizer_node_params.h"
 
+#include <cmath>
+
 namespace tag_amcl {
 
 TagLocalizerNodeParams LoadTagLocalizerNodeParams(ParamReader* r, std::vector<std::string>* errors) {
@@ -10,6 +12,7 @@ TagLocalizerNodeParams LoadTagLocalizerNodeParams(ParamReader* r, std::vector<st
   r->get("image_transport", &p.image_transport);
   r->get("tf_timeout", &p.tf_timeout);
   r->get("publish_markers", &p.publish_markers);
+  r->get("tracking_detection_rate", &p.tracking_detection_rate);
 
   AprilTagDetectorParams& d = p.localizer.detector;
   r->get("quad_decimate", &d.quad_decimate);
@@ -43,6 +46,9 @@ TagLocalizerNodeParams LoadTagLocalizerNodeParams(ParamReader* r, std::vector<st
     errors->push_back("image_transport '" + p.image_transport + "' is not one of raw, compressed");
   }
   if (!(p.tf_timeout >= 0.0)) errors->push_back("tf_timeout must be >= 0 s");
+  if (!std::isfinite(p.tracking_detection_rate)) {
+    errors->push_back("tracking_detection_rate must be finite (Hz; <= 0: every frame)");
+  }
   if (p.global_frame_id.empty() || p.base_frame_id.empty()) {
     errors->push_back("global_frame_id and base_frame_id must not be empty");
   }

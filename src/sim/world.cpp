@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "tag_amcl/sim/tag_family.h"
+#include "tag_amcl/tags/tag_family.h"
 #include "tag_amcl/common/format_number.h"
 #include "tag_amcl/common/validation.h"
 

@@ -11,7 +11,7 @@
 
 #include "tag_amcl/common/format_number.h"
 #include "tag_amcl/common/validation.h"
-#include "tag_amcl/sim/tag_family.h"
+#include "tag_amcl/tags/tag_family.h"
 #include "tag_amcl/tags/tag_map.h"
 
 namespace tag_amcl {

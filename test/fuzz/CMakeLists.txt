@@ -15,6 +15,7 @@ get_filename_component(REPO ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
 pkg_check_modules(APRILTAG REQUIRED apriltag)
@@ -44,7 +45,7 @@ add_custom_target(fuzz_messages DEPENDS ${MSG_HEADERS})
 
 file(GLOB CORE_SOURCES ${REPO}/src/common/*.cpp ${REPO}/src/camera/*.cpp ${REPO}/src/map/*.cpp
   ${REPO}/src/filter/*.cpp ${REPO}/src/tags/*.cpp ${REPO}/src/features/*.cpp ${REPO}/src/sim/*.cpp)
-set(ROS_SOURCES message_checks msg_conversion tag_msg_conversion param_reader localizer_node_params
+set(ROS_SOURCES message_checks image_checks msg_conversion tag_msg_conversion param_reader localizer_node_params
   bag_localization landmark_plugin_params tag_localizer_node_params sim_msg_conversion sim_bag_writer)
 foreach(s ${ROS_SOURCES})
   list(APPEND CORE_SOURCES ${REPO}/src/ros/${s}.cpp)
@@ -56,7 +57,7 @@ target_compile_definitions(fuzz_core PRIVATE TAG_AMCL_WITH_AVX2 TAG_AMCL_REPO="$
 target_include_directories(fuzz_core PUBLIC ${REPO}/include ${REPO}/test ${GEN} ${CMAKE_CURRENT_SOURCE_DIR}
   ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS} ${APRILTAG_INCLUDE_DIRS}
   ${catkin_INCLUDE_DIRS})
-target_link_libraries(fuzz_core PUBLIC ${catkin_LIBRARIES} ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES}
+target_link_libraries(fuzz_core PUBLIC ${catkin_LIBRARIES} ${OpenCV_LIBS} PNG::PNG ${YAML_CPP_LIBRARIES}
   ${APRILTAG_LIBRARIES})
 
 file(GLOB HARNESSES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)

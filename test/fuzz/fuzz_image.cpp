@@ -9,6 +9,7 @@
 #include <sensor_msgs/image_encodings.h>
 
 #include "fuzz_support.h"
+#include "tag_amcl/ros/image_checks.h"
 #include "tag_amcl/ros/message_checks.h"
 
 using namespace tag_amcl;

@@ -151,11 +151,10 @@ class BadInputTest(support.SimNodeTestCase):
             if 0 < remaining < 60:
                 self.assertTrue(self.sim.wait_sim(remaining))
 
-    def scans_without_map_to_odom(self, stamps, tolerance=0.1):
-        """Scans for which the node published no map -> odom (stamped scan + tolerance)."""
+    def scans_without_map_to_odom(self, stamps):
+        """Scans for which the node published no map -> odom (one is stamped with the scan's stamp)."""
         published = self.tf.stamps("map", "odom")
-        offset = rospy.Duration.from_sec(tolerance)
-        return [s for s in stamps if support.stamp_key(s + offset) not in published]
+        return [s for s in stamps if support.stamp_key(s) not in published]
 
     def wait_processed(self, stamps, timeout=10.0):
         support.wait_until(lambda: not self.scans_without_map_to_odom(stamps[-1:]), timeout)
@@ -205,7 +204,7 @@ class BadInputTest(support.SimNodeTestCase):
         """Odometry pauses for 5 scans; one tf message then releases them all at once.
 
         They are valid and in order: the node must process every one (each
-        gets its map -> odom, stamped scan + transform_tolerance). The node's
+        gets its map -> odom, one stamped with the scan's stamp). The node's
         warning for an out-of-order scan is throttled (5 s) and may have fired
         before, so the map -> odom are counted instead.
         """

@@ -231,10 +231,10 @@ class FaultsTest(unittest.TestCase):
         self.assertLessEqual(found.header.stamp.to_sec(), deadline, "%s: near the truth only after %.1f s" % (
             what, found.header.stamp.to_sec() - deadline + within))
 
-    def processed(self, stamps, tolerance):
+    def processed(self, stamps):
+        """The scans of `stamps` the node processed: map -> odom is sent at each one's stamp."""
         published = self.tf.stamps("map", "odom")
-        offset = rospy.Duration.from_sec(tolerance)
-        return [s for s in stamps if support.stamp_key(s + offset) in published]
+        return [s for s in stamps if support.stamp_key(s) in published]
 
     # Steps ------------------------------------------------------------------------------------
     def test_10_seeded_and_tracking(self):
@@ -243,7 +243,6 @@ class FaultsTest(unittest.TestCase):
                 (m.state_name, m.reason) for m in self.status.since(0)[-5:]])
         self.assertIsNotNone(self.seeds.wait_for(timeout=5.0), "no tag seed")
         self.wait_good_pose("after seeding", within=3.0)
-        type(self).tolerance = rospy.get_param("/%s/transform_tolerance" % AMCL, 0.1)
 
     def test_20_tag_localizer_killed_and_respawned(self):
         start_pose, start_status = self.poses.count(), self.status.count()
@@ -299,8 +298,8 @@ class FaultsTest(unittest.TestCase):
         self.wait_sim(8.0)
         late = self.relay.scan_stamps[first:]
         self.relay.set(tf_delay=0.0)
-        support.wait_until(lambda: len(self.processed(late[-1:], self.tolerance)) == 1, 10.0)
-        missing = sorted(set(late) - set(self.processed(late, self.tolerance)))
+        support.wait_until(lambda: len(self.processed(late[-1:])) == 1, 10.0)
+        missing = sorted(set(late) - set(self.processed(late)))
         self.assertEqual(missing, [], "%d of %d scans with late odometry never processed" % (len(missing), len(late)))
         self.assert_tracking_since(start_pose, start_status, "odometry 0.5 s late")
 
@@ -313,9 +312,9 @@ class FaultsTest(unittest.TestCase):
         after = self.relay.scan_stamps[first:]
         warnings = [m.msg for m in self.rosout.all_from("/" + AMCL, start=start_log) if "older than the previous" in m.msg]
         self.assertEqual(len(warnings), 1, "expected one rate-limited warning: %s" % warnings)
-        self.assertEqual(self.processed([stale_stamp], self.tolerance), [], "a stale scan was processed")
-        support.wait_until(lambda: len(self.processed(after[-1:], self.tolerance)) == 1, 5.0)
-        missing = sorted(set(after) - set(self.processed(after, self.tolerance)))
+        self.assertEqual(self.processed([stale_stamp]), [], "a stale scan was processed")
+        support.wait_until(lambda: len(self.processed(after[-1:])) == 1, 5.0)
+        missing = sorted(set(after) - set(self.processed(after)))
         self.assertEqual(missing, [], "scans after the burst not processed")
         rss_after = support.rss_kib(self.amcl.pid)
         print("tag_amcl RSS before / after the burst: %d / %d KiB" % (rss_before, rss_after))

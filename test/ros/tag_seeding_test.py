@@ -11,6 +11,8 @@ it with rosbag play --clock into the nodes of tag_seeding.test:
       0.05 m / 1 deg of the truth, with at most 500 particles
   30  tag_localizer_wrong (tag 1 listed 1 m off) never uses tag 1, reports
       why, and never publishes a seed from it
+  40  every frame is decoded until tag_amcl_node tracks and wants no seed,
+      then tracking_detection_rate frames per second
 """
 
 import math
@@ -135,6 +137,33 @@ class TagSeedingTest(unittest.TestCase):
                 self.assertNotIn(1, [d.id for d in f.detections if d.used])
         # The right map, same frames: those frames did give seeds.
         self.assertTrue(any(f.seed_published for f in self.detections.since(0)))
+
+    def test_40_frames_decoded_at_the_tracking_rate_while_tracking(self):
+        # tracking_detection_rate (config/tag_localizer.yaml): every frame until
+        # tag_amcl_node tracks and wants no seed, then that many per second.
+        rate = rospy.get_param("/tag_localizer/tracking_detection_rate")
+        calm = [s for s in self.status.since(0)
+                if s.state == LocalizationStatus.TRACKING and not s.seed_wanted]
+        self.assertTrue(calm, "tag_amcl_node never reported TRACKING without seed_wanted")
+        t_calm = calm[0].header.stamp.to_sec()
+        frames = [f.header.stamp.to_sec() for f in self.detections.since(0)]
+        first = frames[0]
+        seeded = next(s.header.stamp.to_sec() for s in self.status.since(0)
+                      if s.state != LocalizationStatus.UNINITIALIZED)
+        before = [t for t in frames if t <= seeded]
+        # Until the seed: every camera frame (one per 1 / CAMERA_RATE s).
+        expected = int(round((seeded - first) * CAMERA_RATE)) + 1
+        self.assertGreaterEqual(len(before), expected - 1, "frames decoded before the seed: %s" % before)
+        later = [t for t in frames if t > t_calm + 0.5]
+        span = max(frames) - (t_calm + 0.5)
+        rospy.loginfo("decoded %d frames before the seed, %d over the %.1f s of tracking after it (rate %.1f Hz)",
+                      len(before), len(later), span, rate)
+        self.assertGreater(span, 3.0, "too little tracking in the bag to tell")
+        self.assertLessEqual(len(later), span * rate + 1.0)
+        # The next frame at least 1 / rate after the last one: on the camera's
+        # frame grid that is every ceil(CAMERA_RATE / rate)-th frame.
+        period = math.ceil(CAMERA_RATE / rate - 1e-9) / CAMERA_RATE
+        self.assertGreaterEqual(len(later), span / period - 1.0)
 
 
 if __name__ == "__main__":

@@ -53,7 +53,8 @@ def test_everything_a_user_runs_is_installed():
     for program in PROGRAMS:
         path = INSTALL / "lib" / "tag_amcl" / program
         assert path.exists() and os.access(path, os.X_OK), f"{path} is not installed"
-    for library in ("libtag_amcl_core.so", "libtag_amcl_ros.so", "libtag_amcl_plugins.so", "libtag_amcl_rviz.so"):
+    for library in ("libtag_amcl_localization.so", "libtag_amcl_perception.so", "libtag_amcl_sim.so",
+                    "libtag_amcl_localizer_ros.so", "libtag_amcl_landmark_ros.so", "libtag_amcl_ros.so", "libtag_amcl_plugins.so", "libtag_amcl_rviz.so"):
         assert (INSTALL / "lib" / library).exists(), f"{library} is not installed"
     for relative in ("package.xml", "plugins.xml", "rviz_plugins.xml", "launch/demo.launch", "launch/robotino.launch",
                      "launch/bag_playback.launch", "launch/tag_amcl.launch", "launch/rviz.launch",

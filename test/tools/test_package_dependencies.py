@@ -21,7 +21,7 @@ ROSDEP_DATA = REPO_ROOT.parent / "shared" / "data" / "rosdep"
 PACKAGE_XML = REPO_ROOT / "package.xml"
 
 # What a CMake module, pkg-config module or Python import is called as a rosdep key.
-CMAKE_PACKAGE_KEYS = {"Eigen3": "eigen", "OpenCV": "libopencv-dev"}
+CMAKE_PACKAGE_KEYS = {"Eigen3": "eigen", "OpenCV": "libopencv-dev", "PNG": "libpng-dev"}
 PKG_CONFIG_KEYS = {"yaml-cpp": "yaml-cpp", "apriltag": "apriltag"}
 PYTHON_IMPORT_KEYS = {
     "numpy": "python3-numpy", "yaml": "python3-yaml", "PIL": "python3-pil", "rospy": "rospy",

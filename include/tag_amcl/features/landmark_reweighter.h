@@ -44,7 +44,7 @@
 #include "tag_amcl/features/main_direction.h"
 #include "tag_amcl/features/vertical_edge_detector.h"
 #include "tag_amcl/filter/particle_reweighter.h"
-#include "tag_amcl/sim/omni_camera_model.h"
+#include "tag_amcl/camera/omni_camera_model.h"
 
 namespace tag_amcl {
 

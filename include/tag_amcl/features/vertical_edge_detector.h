@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "tag_amcl/common/pose2.h"
-#include "tag_amcl/sim/omni_camera_model.h"
+#include "tag_amcl/camera/omni_camera_model.h"
 
 namespace tag_amcl {
 

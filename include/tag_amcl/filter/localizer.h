@@ -105,6 +105,10 @@ class Localizer {
   bool hasPendingSeed() const { return has_pending_seed_; }
   // The next seed replaces the particle set whatever the state.
   void requestReseed() { reseed_requested_ = true; }
+  // Seeds matter now: the next one would replace the set (not TRACKING, or
+  // requestReseed), or the last one disagreed with the estimate (one more
+  // may declare a kidnap). What a tag detector runs at full rate for.
+  bool wantsSeed() const { return seedReplacesSet() || inconsistent_seeds_in_row_ > 0; }
   // More evidence at every filter update (measurement plugins), in the order
   // added; the localizer shares ownership.
   void addReweighter(std::shared_ptr<ParticleReweighter> reweighter) {
@@ -153,6 +157,9 @@ class Localizer {
   uint64_t updateCount() const { return update_count_; }
 
  private:
+  bool seedReplacesSet() const {
+    return reseed_requested_ || !has_estimate_ || state_ != LocalizationState::kTracking;
+  }
   void updateEstimate(const Pose2& odom_pose);
   void updateState();
   SeedOutcome applySeed(const TagSeed& seed, const Pose2& odom_pose, double stamp,

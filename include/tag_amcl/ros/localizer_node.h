@@ -3,6 +3,7 @@
 // arrives), odometry from tf, initial poses, tag seeds and services in; pose, particles, map -> odom tf,
 // status and diagnostics out. All localization happens in tag_amcl::Localizer.
 
+#include <boost/signals2/connection.hpp>
 #include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
@@ -27,6 +28,7 @@
 
 #include "tag_amcl/filter/localizer.h"
 #include "tag_amcl/ros/localizer_node_params.h"
+#include "tag_amcl/ros/map_to_odom_stamps.h"
 #include "tag_amcl/ros/measurement_model.h"
 #include "tag_amcl/ros/measurement_plugin_list.h"
 #include "tag_amcl/ros/pose_saver.h"
@@ -100,7 +102,9 @@ class LocalizerNode {
 
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  boost::signals2::scoped_connection tf_changed_;  // new tf: release waiting scans
   tf2_ros::TransformBroadcaster tf_broadcaster_;
+  MapToOdomStamps map_to_odom_stamps_{0.0};  // transform_tolerance set once loaded
   std::unique_ptr<ScanQueue> scan_queue_;
   ros::SteadyTimer scan_poll_timer_;  // runs only while scans wait for tf
   ros::Subscriber scan_subscriber_, initial_pose_subscriber_, map_subscriber_, tag_seed_subscriber_;
@@ -120,6 +124,7 @@ class LocalizerNode {
   ros::Time last_scan_received_;
   bool map_received_ = false;
   LocalizationState last_state_ = LocalizationState::kUninitialized;
+  bool last_seed_wanted_ = true;  // as last published on ~status
   uint64_t scans_processed_ = 0;
   std::unique_ptr<PoseSaver> pose_saver_;  // save_pose_rate > 0
   std::optional<SavedPoseRecord> saved_record_;  // ~saved_pose as found at start, until used

@@ -36,6 +36,10 @@ class MeasurementModel : public ParticleReweighter {
   // configuration: the node then refuses to start with that line.
   virtual void initialize(const std::string& name, ros::NodeHandle nh, ros::NodeHandle private_nh,
                           std::shared_ptr<const OccupancyMap> map) = 0;
+  // The plugin's parameters with their defaults as a YAML mapping under the
+  // plugin's section name ("" when it has none): tag_amcl_node --defaults
+  // prints it, so the node need not link what the plugin is made of.
+  virtual std::string parameterDefaultsYaml() const { return ""; }
 
  protected:
   MeasurementModel() = default;  // pluginlib creates plugins with it

@@ -16,6 +16,8 @@ constexpr char kSetMapService[] = "set_map";
 constexpr char kStaticMapService[] = "static_map";  // asked when use_map_topic is false
 // Ours.
 constexpr char kTagSeedTopic[] = "tag_seed";
+// tag_amcl_node's ~status as the tag localizer subscribes it (remappable).
+constexpr char kLocalizerStatusTopic[] = "tag_amcl/status";
 constexpr char kReseedService[] = "reseed_from_tags";  // private: ~reseed_from_tags
 constexpr char kScanFitTopic[] = "scan_fit";  // private: ~scan_fit (PointCloud2, only while subscribed)
 

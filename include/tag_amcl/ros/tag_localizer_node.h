@@ -7,6 +7,7 @@
 #include <image_transport/camera_common.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
+#include <tag_amcl/LocalizationStatus.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
@@ -19,6 +20,7 @@
 
 #include "tag_amcl/ros/reason_throttle.h"
 #include "tag_amcl/ros/tag_localizer_node_params.h"
+#include "tag_amcl/tags/detection_schedule.h"
 #include "tag_amcl/tags/tag_frame_localizer.h"
 
 namespace tag_amcl {
@@ -36,6 +38,10 @@ class TagLocalizerNode {
   void processFrame(const cv::Mat& gray, const std_msgs::Header& header, const ros::WallTime& started);
   bool cameraMount(const std_msgs::Header& header, Eigen::Isometry3d* camera_in_base);
   void imageWithoutCameraInfo();
+  // Whether a frame stamped `stamp` is decoded (detection_schedule.h); false
+  // also while nobody subscribes to anything this node publishes.
+  bool frameWanted(const ros::Time& stamp);
+  void statusReceived(const tag_amcl::LocalizationStatusConstPtr& msg);
   void publishDetectionImage(const cv::Mat& gray, const std_msgs::Header& header,
                              const TagFrameResult& result);
 
@@ -55,6 +61,10 @@ class TagLocalizerNode {
   ros::Publisher seed_publisher_, detections_publisher_, stations_publisher_, marker_publisher_;
 
   uint64_t frames_ = 0, seeds_ = 0;
+  DetectionSchedule schedule_{0.0};  // tracking_detection_rate set once loaded
+  ros::Subscriber status_subscriber_;  // tag_amcl_node's ~status
+  bool status_seen_ = false, seed_wanted_ = true;
+  const char* mode_ = nullptr;  // what frameWanted last logged
   ReasonThrottle input_problems_{5.0};  // malformed frames: one line per fault per 5 s
 };
 

@@ -18,6 +18,9 @@ struct TagLocalizerNodeParams {
   std::string image_transport = "raw";      // raw | compressed (sensor_msgs/CompressedImage on <image>/compressed)
   double tf_timeout = 0.2;                  // s, wait for the camera mount at the image stamp
   bool publish_markers = true;
+  // Hz of image time at which frames are decoded while tag_amcl_node tracks
+  // and wants no seed (its ~status); every frame otherwise. <= 0: every frame.
+  double tracking_detection_rate = 2.0;
   TagFrameLocalizerParams localizer;
 };
 

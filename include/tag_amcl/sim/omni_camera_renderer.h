@@ -16,7 +16,7 @@
 
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/common/random.h"
-#include "tag_amcl/sim/omni_camera_model.h"
+#include "tag_amcl/camera/omni_camera_model.h"
 #include "tag_amcl/sim/scene_renderer.h"
 #include "tag_amcl/sim/world.h"
 

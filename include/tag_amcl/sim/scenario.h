@@ -11,7 +11,7 @@
 #include "tag_amcl/sim/camera_renderer.h"
 #include "tag_amcl/sim/laser_simulator.h"
 #include "tag_amcl/sim/odometry_simulator.h"
-#include "tag_amcl/sim/omni_camera_model.h"
+#include "tag_amcl/camera/omni_camera_model.h"
 #include "tag_amcl/sim/omni_camera_renderer.h"
 #include "tag_amcl/sim/pose3.h"
 #include "tag_amcl/sim/robot_motion.h"

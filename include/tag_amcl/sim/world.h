@@ -18,7 +18,7 @@
 
 #include "tag_amcl/map/occupancy_map.h"
 #include "tag_amcl/sim/pose3.h"
-#include "tag_amcl/sim/tag_pattern.h"
+#include "tag_amcl/tags/tag_pattern.h"
 
 namespace tag_amcl {
 

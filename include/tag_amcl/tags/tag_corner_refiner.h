@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "tag_amcl/camera/lens_distortion.h"
-#include "tag_amcl/sim/tag_pattern.h"
+#include "tag_amcl/tags/tag_pattern.h"
 
 namespace tag_amcl {
 

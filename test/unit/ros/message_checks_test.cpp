@@ -1,6 +1,7 @@
 // Tests include/tag_amcl/ros/message_checks.h: the malformed messages of
 // issue 14 (scans, images, stamps) are refused with a reason naming the
 // field; real sensors' messages pass.
+#include "tag_amcl/ros/image_checks.h"
 #include "tag_amcl/ros/message_checks.h"
 
 #include <gtest/gtest.h>

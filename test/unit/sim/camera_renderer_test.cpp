@@ -27,7 +27,7 @@ extern "C" {
 #include "tag_amcl/sim/simulator.h"
 #include "tag_amcl/camera/camera_calibration.h"
 #include "tag_amcl/sim/pose3.h"
-#include "tag_amcl/sim/tag_family.h"
+#include "tag_amcl/tags/tag_family.h"
 
 namespace tag_amcl {
 namespace {

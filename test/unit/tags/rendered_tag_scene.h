@@ -17,7 +17,7 @@
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/sim/camera_renderer.h"
 #include "tag_amcl/sim/pose3.h"
-#include "tag_amcl/sim/tag_family.h"
+#include "tag_amcl/tags/tag_family.h"
 #include "tag_amcl/sim/world.h"
 #include "unit/sim/sim_test_worlds.h"
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "tag_amcl/camera/lens_distortion.h"
-#include "tag_amcl/sim/tag_family.h"
+#include "tag_amcl/tags/tag_family.h"
 #include "tag_amcl/tags/apriltag_detector.h"
 #include "unit/tags/rendered_tag_scene.h"
 

@@ -1,4 +1,4 @@
-#include "tag_amcl/sim/omni_camera_model.h"
+#include "tag_amcl/camera/omni_camera_model.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "tag_amcl/sim/tag_pattern.h"
+#include "tag_amcl/tags/tag_pattern.h"
 
 struct apriltag_family;
 

@@ -1,4 +1,4 @@
-#include "tag_amcl/sim/tag_family.h"
+#include "tag_amcl/tags/tag_family.h"
 
 #include <apriltag/apriltag.h>
 // The family headers of older libapriltag (Debian 11's 0.10) lack the
