@@ -31,7 +31,10 @@ def defaults(program):
     path = BIN / program
     if not path.exists():
         pytest.fail(f"{path} is not built (scripts/build.sh builds it)")
-    result = subprocess.run([str(path), "--defaults"], capture_output=True, text=True, timeout=20)
+    # In the workspace's environment: tag_amcl_node finds its plugins through ROS_PACKAGE_PATH.
+    setup = WORKSPACE / "devel" / "setup.bash"
+    result = subprocess.run(["/bin/bash", "-c", 'source "$0" && exec "$1" --defaults', str(setup), str(path)],
+                            capture_output=True, text=True, timeout=20)
     assert result.returncode == 0, result.stderr
     return yaml.safe_load(result.stdout)
 
