@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "tag_amcl/features/feature_map_io.h"
+#include "tag_amcl/features/feature_map_recording.h"
+#include "tag_amcl/filter/scan_driver.h"
 #include "tag_amcl/sim/simulator.h"
 #include "tag_amcl/sim/simulator_sink.h"
 
@@ -37,8 +39,8 @@ struct SimulatedRun::Impl : public SimulatorSink {
   Localizer localizer;
   std::unique_ptr<TagFrameLocalizer> tags;
   std::shared_ptr<LandmarkReweighter> landmarks;
-  std::unique_ptr<FeatureMapRecorder> recorder;
-  LinePointSet record_points;  // scratch: the update's scan points in base_link
+  std::unique_ptr<FeatureMapRecording> recording;
+  ScanDriver driver{ScanDriverParams{}};
   cv::Mat pending_omni;
   double pending_omni_t = 0.0;
   Eigen::Isometry3d camera_optical_in_base = Eigen::Isometry3d::Identity();
@@ -64,12 +66,12 @@ struct SimulatedRun::Impl : public SimulatorSink {
     if (options.use_landmarks) addLandmarks();
     if (!options.record_feature_map.empty()) {
       if (!options.use_landmarks) throw std::invalid_argument("record_feature_map needs use_landmarks");
-      recorder = std::make_unique<FeatureMapRecorder>(options.recorder);
+      recording = std::make_unique<FeatureMapRecording>(options.recorder, options.landmarks.extractor.scan);
     }
   }
 
   void saveRecording() {
-    const FeatureMapRecorder& r = *recorder;
+    const FeatureMapRecorder& r = recording->recorder();
     counts.recorded_updates = r.updates();
     counts.recorded_landmark_sightings = r.landmarkObservations();
     counts.recorded_surface_points = r.surfacePoints();
@@ -200,16 +202,6 @@ struct SimulatedRun::Impl : public SimulatorSink {
 
   void onScan(const SimScan& s) override {
     const double t = simulator.timeOf(s.stamp);
-    Pose2 odom;
-    if (!odometryAt(t, &odom)) return;
-    if (!started) {
-      started = true;
-      if (options.start == StartMode::kGlobal) {
-        localizer.globalLocalization();
-      } else if (options.start == StartMode::kTruth) {
-        localizer.setPose(simulator.motion().truthAt(t), Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
-      }
-    }
     LaserScan scan;
     scan.stamp = t;
     scan.ranges = s.ranges;
@@ -218,14 +210,26 @@ struct SimulatedRun::Impl : public SimulatorSink {
     scan.range_min = s.range_min;
     scan.range_max = s.range_max;
     scan.laser_in_base = simulator.laser()->laserInBase();
+    const DrivenScan driven = driver.process(
+        &localizer, scan,
+        [&](double offset, Pose2* odom, std::string*) { return odometryAt(t + offset, odom); },
+        [&](const Pose2&) {
+          if (started) return;
+          started = true;
+          if (options.start == StartMode::kGlobal) {
+            localizer.globalLocalization();
+          } else if (options.start == StartMode::kTruth) {
+            localizer.setPose(simulator.motion().truthAt(t), Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
+          }
+        });
+    if (!driven.processed()) return;
+    const Pose2& odom = driven.odom_pose;
+    const ScanUpdate& update = driven.update;
     ++counts.scans;
-    const Clock::time_point start = Clock::now();
-    const ScanUpdate update = localizer.processScan(odom, scan);
-    const double seconds = SecondsSince(start);
-    counts.filter_seconds += seconds;
+    counts.filter_seconds += driven.filter_seconds;
     if (update.filter_updated) {
       ++counts.filter_updates;
-      counts.filter_update_seconds += seconds;
+      counts.filter_update_seconds += driven.filter_seconds;
     }
 
     RunRow row;
@@ -267,11 +271,8 @@ struct SimulatedRun::Impl : public SimulatorSink {
       row.heading_hint = update.heading_hint_applied;
       if (update.reweighted > 0) ++counts.landmark_reweighted;
       if (update.heading_hint_applied) ++counts.heading_hints;
-      // Only a tracked estimate is trusted to place what was measured.
-      if (recorder && l.stamp == t && row.state == LocalizationState::kTracking && row.has_estimate) {
-        ScanToLinePoints(scan, options.landmarks.extractor.scan, &record_points);
-        recorder->add(row.estimate, record_points, landmarks->lastObservation().points);
-      }
+      // With the landmarks measured at this scan.
+      if (recording && l.stamp == t) recording->add(localizer, update, odom, scan, landmarks->lastObservation().points);
     }
     if (on_row && *on_row) (*on_row)(row);
   }
@@ -289,7 +290,7 @@ void SimulatedRun::run(const std::function<void(const RunRow&)>& on_row) {
   impl_->on_row = &on_row;
   impl_->simulator.runUntil(impl_->simulator.endTime(), impl_.get());
   impl_->on_row = nullptr;
-  if (impl_->recorder) impl_->saveRecording();
+  if (impl_->recording) impl_->saveRecording();
 }
 
 const Scenario& SimulatedRun::scenario() const { return impl_->scenario; }

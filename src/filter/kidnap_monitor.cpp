@@ -60,6 +60,17 @@ void Persistence::update(bool held, bool unknown, double travelled, double rotat
   rotation_ += std::fabs(rotated);
 }
 
+bool KidnapMonitor::seedFarFromEstimate() {
+  near_seeds_in_row_ = 0;
+  ++far_seeds_in_row_;
+  return params_.enabled && far_seeds_in_row_ >= params_.kidnap_seed_count;
+}
+
+bool KidnapMonitor::seedNearEstimate() {
+  far_seeds_in_row_ = 0;
+  return ++near_seeds_in_row_ >= params_.kidnap_seed_count;
+}
+
 void KidnapMonitor::reset() {
   spread_.reset();
   conflict_.reset();

@@ -78,10 +78,9 @@ void Localizer::setPose(const Pose2& base_in_map, const Eigen::Matrix3d& covaria
                      std::sqrt(covariance(2, 2)) <= params_.converged_sigma_yaw;
   state_ = tight ? LocalizationState::kTracking : LocalizationState::kConverging;
   kidnap_monitor_.reset();
+  kidnap_monitor_.forgetSeeds();  // they disagreed with the estimate this pose replaces
   recovery_.stop();
   expansion_trigger_.reset();
-  inconsistent_seeds_in_row_ = 0;  // they disagreed with the estimate this pose replaces
-  correcting_seeds_in_row_ = 0;
   transition_reason_ = "pose given";
 }
 
@@ -109,8 +108,8 @@ bool Localizer::globalLocalization() {
   resample_count_ = 0;
   state_ = LocalizationState::kGlobal;
   kidnap_monitor_.reset();
+  kidnap_monitor_.forgetFarSeeds();
   recovery_.stop();
-  inconsistent_seeds_in_row_ = 0;
   transition_reason_ = "global localization";
   return true;
 }
@@ -125,8 +124,8 @@ void Localizer::reset() {
   map_to_odom_ = Pose2();
   has_pending_seed_ = false;
   reseed_requested_ = false;
-  inconsistent_seeds_in_row_ = 0;
   kidnap_monitor_.reset();
+  kidnap_monitor_.forgetFarSeeds();
   recovery_.stop();
   transition_reason_ = "reset";
 }
@@ -165,7 +164,7 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
     setPose(seed_now, covariance, p.seed_particles);
     filter_.setParticleCeiling(p.seed_particles);
     reseed_requested_ = false;
-    inconsistent_seeds_in_row_ = 0;
+    kidnap_monitor_.forgetFarSeeds();
     transition_reason_ = before == LocalizationState::kKidnapped ? "re-seeded from tags after the kidnap"
                                                                  : "seeded from tags";
     return SeedOutcome::kSeeded;
@@ -200,26 +199,22 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
     const double off_xy = std::hypot(d.x(), d.y()), off_yaw = std::fabs(d.z());
     if (off_xy <= p.seed_correction_distance && off_yaw <= p.seed_correction_yaw) {
       // Near: the tags correct a drifted estimate, persistently.
-      inconsistent_seeds_in_row_ = 0;
-      if (++correcting_seeds_in_row_ >= params_.kidnap.kidnap_seed_count) {
-        const int count = correcting_seeds_in_row_;
-        setPose(seed_now, covariance, p.seed_particles);
+      if (kidnap_monitor_.seedNearEstimate()) {
+        const int count = kidnap_monitor_.nearSeedsInRow();
+        setPose(seed_now, covariance, p.seed_particles);  // forgets the seeds
         filter_.setParticleCeiling(p.seed_particles);
         transition_reason_ = std::to_string(count) + " tag seeds in a row " + FormatNumber(off_xy) + " m / " +
                              FormatNumber(off_yaw * 180.0 / M_PI) +
                              " deg from the estimate: re-seeded while tracking (a correction, not a kidnap)";
-        correcting_seeds_in_row_ = 0;
         return SeedOutcome::kSeeded;
       }
       return SeedOutcome::kInconsistent;
     }
-    correcting_seeds_in_row_ = 0;
-    ++inconsistent_seeds_in_row_;
     // A filter locked onto a wrong pose has a small spread; disagreeing tags
     // are the evidence variance cannot give.
-    if (params_.kidnap.enabled && inconsistent_seeds_in_row_ >= params_.kidnap.kidnap_seed_count) {
+    if (kidnap_monitor_.seedFarFromEstimate()) {
       declareKidnapped(stamp,
-                       std::to_string(inconsistent_seeds_in_row_) +
+                       std::to_string(kidnap_monitor_.farSeedsInRow()) +
                            " tag seeds in a row disagree with the estimate (squared Mahalanobis "
                            "distance " + std::to_string(static_cast<int>(*mahalanobis2)) + " > " +
                            std::to_string(static_cast<int>(p.seed_consistency_chi2)) + ")",
@@ -228,8 +223,7 @@ SeedOutcome Localizer::applySeed(const TagSeed& seed, const Pose2& odom_pose, do
     }
     return SeedOutcome::kInconsistent;
   }
-  inconsistent_seeds_in_row_ = 0;
-  correcting_seeds_in_row_ = 0;
+  kidnap_monitor_.forgetSeeds();
   if (p.seed_fusion == SeedFusion::kReweight) reweightBySeed(seed_now, covariance + timing);
   return SeedOutcome::kConsistent;
 }
@@ -254,9 +248,7 @@ ScanUpdate Localizer::processScan(const Pose2& odom_pose, const LaserScan& scan)
     result.seed_outcome = applySeed(pending_seed_, odom_pose, scan.stamp, &result);
   }
   if (!initialized()) return result;
-  if (state_ == LocalizationState::kKidnapped && params_.kidnap.kidnap_fallback_timeout > 0.0 &&
-      scan.stamp - kidnapped_since_ > params_.kidnap.kidnap_fallback_timeout &&
-      globalLocalization()) {
+  if (state_ == LocalizationState::kKidnapped && kidnap_monitor_.fallbackDue(scan.stamp) && globalLocalization()) {
     result.fell_back_to_global = true;
     transition_reason_ = "no tag seed within kidnap_fallback_timeout (" +
                          FormatNumber(params_.kidnap.kidnap_fallback_timeout) +
@@ -358,7 +350,7 @@ ReweightContext Localizer::reweightContext(const Pose2& odom_pose, const LaserSc
 
 void Localizer::declareKidnapped(double stamp, const std::string& reason, ScanUpdate* result) {
   state_ = LocalizationState::kKidnapped;
-  kidnapped_since_ = stamp;
+  kidnap_monitor_.kidnappedAt(stamp);
   kidnapped_by_seeds_ = false;
   result->kidnap_declared = true;
   transition_reason_ = reason;
@@ -435,7 +427,7 @@ void Localizer::monitorKidnap(double stamp, double travelled, double rotated, Sc
     state_ = LocalizationState::kTracking;
     transition_reason_ = recovery_.reason();
     kidnap_monitor_.reset();
-    inconsistent_seeds_in_row_ = 0;
+    kidnap_monitor_.forgetFarSeeds();
     result->recovered = true;
     return;
   }

@@ -25,7 +25,7 @@
 #include "tag_amcl/features/landmark_reweighter.h"
 #include "tag_amcl/filter/pose_estimate.h"
 #include "tag_amcl/ros/landmark_plugin_params.h"
-#include "tag_amcl/features/feature_map_recorder.h"
+#include "tag_amcl/features/feature_map_recording.h"
 #include "tag_amcl/map/map_loader.h"
 #include "tag_amcl/ros/bag_localization.h"
 #include "tag_amcl/ros/localizer_node_params.h"
@@ -298,10 +298,10 @@ int main(int argc, char** argv) {
                   features->points().size(), observe_only ? " (observe only)" : "");
     }
 
-    std::unique_ptr<tag_amcl::FeatureMapRecorder> recorder;
-    tag_amcl::LinePointSet scan_points;
+    std::unique_ptr<tag_amcl::FeatureMapRecording> recording;
     if (!record_path.empty()) {
-      recorder = std::make_unique<tag_amcl::FeatureMapRecorder>(tag_amcl::FeatureMapRecorderParams{});
+      recording = std::make_unique<tag_amcl::FeatureMapRecording>(tag_amcl::FeatureMapRecorderParams{},
+                                                                  tag_amcl::ScanPointParams{});
     }
 
     std::unique_ptr<std::ofstream> csv;
@@ -341,10 +341,8 @@ int main(int argc, char** argv) {
                           c.conflict(), c.support(), last_spread.sigma_x, last_spread.sigma_y);
             *updates_csv << line;
           }
-          if (recorder && r.update.filter_updated && localizer.state() == tag_amcl::LocalizationState::kTracking) {
-            tag_amcl::ScanToLinePoints(*r.scan, tag_amcl::ScanPointParams{}, &scan_points);
-            recorder->add(r.pose_in_map, scan_points, {});
-          }
+          // Lines only: a bag has no omnicamera.
+          if (recording) recording->add(localizer, r.update, r.odom_pose, *r.scan, {});
           if (!csv) return;
           std::snprintf(line, sizeof(line), "%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%zu,%.4f\n",
                         r.stamp, r.pose_in_map.x, r.pose_in_map.y, r.pose_in_map.yaw,
@@ -373,7 +371,8 @@ int main(int argc, char** argv) {
     }
     if (landmark_log) std::fclose(landmark_log);
     if (landmark_residuals) std::fclose(landmark_residuals);
-    if (recorder) {
+    if (recording) {
+      const tag_amcl::FeatureMapRecorder* recorder = &recording->recorder();
       const tag_amcl::FeatureMap recorded = recorder->build(tag_amcl::FeatureMapBuildParams{});
       tag_amcl::SaveFeatureMap(recorded, record_path);
       std::printf("recorded feature map %s: %d of %d updates (TRACKING), %zu surface points -> %zu lines, %zu points\n",

@@ -14,8 +14,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "tag_amcl/filter/scan_driver.h"
 #include "tag_amcl/ros/message_checks.h"
 #include "tag_amcl/ros/msg_conversion.h"
+#include "tag_amcl/ros/node_constants.h"
 
 namespace tag_amcl {
 
@@ -213,6 +215,7 @@ BagRunSummary RunOnOpenBag(rosbag::Bag& bag, const BagRunOptions& options, const
     throw std::runtime_error("bag " + options.bag_path + " has no messages on " + options.scan_topic);
   }
   BagRunSummary summary;
+  ScanDriver driver(ScanDriverParams{kStaleScanAge, params.odom_time_offset});
   bool have_first = false, have_mount = false;
   double first_stamp = 0.0, last_stamp = 0.0;
   std::string other_type;
@@ -247,31 +250,41 @@ BagRunSummary RunOnOpenBag(rosbag::Bag& bag, const BagRunOptions& options, const
       ++summary.scans_without_odometry;
       continue;
     }
-    Pose2 odom_pose;
-    try {
-      odom_pose = ToPose2(
-          tf_buffer.lookupTransform(params.odom_frame_id, params.base_frame_id,
-                                    msg->header.stamp + ros::Duration(params.odom_time_offset))
-              .transform);
-    } catch (const tf2::TransformException&) {
-      ++summary.scans_without_odometry;
-      continue;
-    }
     LaserScan scan;
     if (!ToCoreScan(*msg, mount, params.laser_angle_increment_override, &scan)) {
       throw std::runtime_error("laser frame '" + msg->header.frame_id + "' is tilted out of the plane");
     }
-    const auto t0 = std::chrono::steady_clock::now();
+    const DrivenScan driven = driver.process(
+        localizer, scan, [&](double offset, Pose2* odom_pose, std::string* error) {
+          try {
+            *odom_pose = ToPose2(tf_buffer
+                                     .lookupTransform(params.odom_frame_id, params.base_frame_id,
+                                                      msg->header.stamp + ros::Duration(offset))
+                                     .transform);
+          } catch (const tf2::TransformException& e) {
+            *error = e.what();
+            return false;
+          }
+          return true;
+        });
+    if (driven.outcome == ScanOutcome::kStale) {
+      ++summary.scans_stale;
+      continue;
+    }
+    if (driven.outcome == ScanOutcome::kNoOdometry) {
+      ++summary.scans_without_odometry;
+      continue;
+    }
     ScanRecord record;
-    record.update = localizer->processScan(odom_pose, scan);
-    record.update_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    record.update = driven.update;
+    record.update_ms = 1000.0 * driven.filter_seconds;
     record.stamp = stamp;
-    record.pose_in_map = localizer->poseAt(odom_pose);
+    record.odom_pose = driven.odom_pose;
+    record.pose_in_map = localizer->poseAt(driven.odom_pose);
     record.scan = &scan;
     ++summary.scans_processed;
     if (record.update.filter_updated) ++summary.filter_updates;
-    summary.cpu_seconds_in_filter += record.update_ms / 1000.0;
+    summary.cpu_seconds_in_filter += driven.filter_seconds;
     on_scan(record);
   }
   if (!have_first) {

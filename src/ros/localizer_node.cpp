@@ -52,6 +52,7 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   if (!errors.empty()) throw std::runtime_error("invalid parameters: " + JoinErrors(errors));
   param_values_ = reader.values();
   map_to_odom_stamps_.setTolerance(params_.transform_tolerance);
+  scan_driver_ = std::make_unique<ScanDriver>(ScanDriverParams{kStaleScanAge, params_.odom_time_offset});
   XmlRpc::XmlRpcValue saved_record;
   if (private_nh_.getParam(kSavedPoseKey, saved_record)) saved_record_ = ReadSavedPose(saved_record);
   params_.global_frame_id = StripSlash(params_.global_frame_id);
@@ -296,7 +297,7 @@ void LocalizerNode::applyStartupPose() {
   // file set them since): decided at the first scan, against its odometry.
   const bool saved =
       saved_record_ && params_.has_initial_pose && InitialPoseIsSaved(*saved_record_, params_.initial_pose);
-  if (saved && scans_processed_ == 0) {
+  if (saved && scan_driver_->scansProcessed() == 0) {
     resume_pending_ = true;
     pose_saved_ = true;
     ROS_INFO("tag_amcl: a pose saved by a previous run (save_pose_rate) is on the parameter server: (%.3f, %.3f, "
@@ -446,9 +447,8 @@ void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
   }
   // Stale: much older than the last scan processed. Refused before it can
   // wait in the queue for odometry tf no longer holds, blocking newer scans.
-  if (!last_scan_stamp_.isZero() && SecondsAfter(last_scan_stamp_, msg->header.stamp) > kStaleScanAge) {
-    ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring a scan stamped %.3f, older than the previous one (%.3f)",
-                      msg->header.stamp.toSec(), last_scan_stamp_.toSec());
+  if (scan_driver_->isStale(msg->header.stamp.toSec())) {
+    warnStaleScan(msg->header.stamp);
     return;
   }
   const std::string intensities = IntensitiesProblem(*msg);
@@ -473,15 +473,13 @@ void LocalizerNode::processPendingScans() {
   }
 }
 
+void LocalizerNode::warnStaleScan(const ros::Time& stamp) const {
+  ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring a scan stamped %.3f, older than the previous one (%.3f)",
+                    stamp.toSec(), scan_driver_->newestStamp());
+}
+
 void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
   const ros::Time stamp = msg->header.stamp;
-  // Scans arrive in stamp order; one much older than the last processed is
-  // stale (a slightly older one is harmless: odometry moves either way).
-  if (!last_scan_stamp_.isZero() && SecondsAfter(last_scan_stamp_, stamp) > kStaleScanAge) {
-    ROS_WARN_THROTTLE(5.0, "tag_amcl: ignoring a scan stamped %.3f, older than the previous one (%.3f)",
-                      stamp.toSec(), last_scan_stamp_.toSec());
-    return;
-  }
   geometry_msgs::Transform mount;
   if (!laserMount(msg->header.frame_id, stamp, &mount)) return;
   LaserScan scan;
@@ -490,19 +488,26 @@ void LocalizerNode::processScan(const sensor_msgs::LaserScanConstPtr& msg) {
                       msg->header.frame_id.c_str());
     return;
   }
-  Pose2 odom_pose;
-  std::string error;
-  if (!lookupOdomPose(stamp + ros::Duration(params_.odom_time_offset), &odom_pose, &error)) {
-    ROS_WARN_THROTTLE(5.0, "tag_amcl: no odometry (%s -> %s) at the scan's stamp: %s",
-                      params_.odom_frame_id.c_str(), params_.base_frame_id.c_str(), error.c_str());
+  const DrivenScan driven = scan_driver_->process(
+      localizer_.get(), scan,
+      [&](double offset, Pose2* odom_pose, std::string* error) {
+        return lookupOdomPose(stamp + ros::Duration(offset), odom_pose, error);
+      },
+      [&](const Pose2& odom_pose) {
+        if (resume_pending_) resumeFromSavedPose(stamp, odom_pose);
+        if (pending_seed_) submitPendingSeed();
+      });
+  if (driven.outcome == ScanOutcome::kStale) {
+    warnStaleScan(stamp);
     return;
   }
-  last_scan_stamp_ = std::max(last_scan_stamp_, stamp);
-  ++scans_processed_;
-
-  if (resume_pending_) resumeFromSavedPose(stamp, odom_pose);
-  if (pending_seed_) submitPendingSeed();
-  const ScanUpdate update = localizer_->processScan(odom_pose, scan);
+  if (driven.outcome == ScanOutcome::kNoOdometry) {
+    ROS_WARN_THROTTLE(5.0, "tag_amcl: no odometry (%s -> %s) at the scan's stamp: %s",
+                      params_.odom_frame_id.c_str(), params_.base_frame_id.c_str(), driven.error.c_str());
+    return;
+  }
+  const Pose2& odom_pose = driven.odom_pose;
+  const ScanUpdate& update = driven.update;
   if (update.seed_applied) reportSeedOutcome(update);
   if (update.filter_updated) {
     last_consistency_ = update.consistency;
@@ -876,7 +881,7 @@ void LocalizerNode::resetAfterTimeJump() {
   map_to_odom_stamps_.clear();
   scan_queue_->clear();
   laser_mounts_.clear();
-  last_scan_stamp_ = ros::Time();
+  scan_driver_->resetStamps();
   last_seed_stamp_ = ros::Time();
   pending_seed_.reset();
   if (localizer_) {
@@ -896,7 +901,7 @@ void LocalizerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
   const LocalizationState state = localizer_->state();
   status.add("state", ToString(state));
   status.add("particles", localizer_->particles().size());
-  status.add("scans processed", scans_processed_);
+  status.add("scans processed", scan_driver_->scansProcessed());
   status.add("filter updates", localizer_->updateCount());
   if (localizer_->particles().empty()) {
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, ToString(state));

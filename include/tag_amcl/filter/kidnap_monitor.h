@@ -18,9 +18,10 @@
 // A condition must hold for `persistence` updates in a row *and* while the
 // robot travelled persistence_distance or turned persistence_rotation: a
 // person walking alongside does that rarely, a wrong pose always.
-// Tag seeds that disagree with the estimate (Localizer's Mahalanobis gate)
-// declare KIDNAPPED at once after kidnap_seed_count in a row; the Localizer
-// counts those, the monitor only compares.
+// Tag seeds the Localizer's Mahalanobis gate refuses are counted here too:
+// kidnap_seed_count far from the estimate in a row declare KIDNAPPED at once;
+// as many near it re-seed (a correction, not a kidnap). While KIDNAPPED the
+// monitor also times the fallback to global localization.
 
 #include <cmath>
 #include <string>
@@ -88,8 +89,31 @@ class KidnapMonitor {
   // has held for `persistence` updates and the persistence motion (reason()
   // says so).
   bool cleared(const KidnapEvidence& evidence);
-  // Called when tracking (re)starts or KIDNAPPED is declared: counters to zero.
+  // Called when tracking (re)starts or KIDNAPPED is declared: the scan
+  // evidence's counters to zero (the seed counts and the fallback timer stay).
   void reset();
+
+  // A refused seed far from the estimate: true once kidnap_seed_count came
+  // in a row and detection is on (declare KIDNAPPED).
+  bool seedFarFromEstimate();
+  // A refused seed near the estimate: true once kidnap_seed_count came in a
+  // row (re-seed: the tags correct a drifted estimate).
+  bool seedNearEstimate();
+  // A seed the gate accepted, or a pose that replaced the set: both counts restart.
+  void forgetSeeds() { far_seeds_in_row_ = near_seeds_in_row_ = 0; }
+  // The set was replaced by a search (global localization, a seed, a
+  // recovery): the far seeds disagreed with a set that is gone.
+  void forgetFarSeeds() { far_seeds_in_row_ = 0; }
+  int farSeedsInRow() const { return far_seeds_in_row_; }
+  int nearSeedsInRow() const { return near_seeds_in_row_; }
+
+  // KIDNAPPED was declared at `stamp` (s, scan time).
+  void kidnappedAt(double stamp) { kidnapped_since_ = stamp; }
+  // While KIDNAPPED: whether kidnap_fallback_timeout (> 0) has passed since
+  // it was declared, at scan time `stamp`.
+  bool fallbackDue(double stamp) const {
+    return params_.kidnap_fallback_timeout > 0.0 && stamp - kidnapped_since_ > params_.kidnap_fallback_timeout;
+  }
 
   // Whether the scan conflict test gives a verdict on this evidence.
   bool scanVerdict(const KidnapEvidence& e) const {
@@ -109,6 +133,9 @@ class KidnapMonitor {
   KidnapMonitorParams params_;
   Persistence spread_, conflict_, fit_, ratio_, clear_;
   std::string reason_;
+  int far_seeds_in_row_ = 0;     // refused seeds far from the estimate: kidnap evidence
+  int near_seeds_in_row_ = 0;    // refused but near: a tracking error
+  double kidnapped_since_ = 0.0;  // s
 };
 
 }  // namespace tag_amcl

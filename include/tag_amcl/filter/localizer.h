@@ -1,7 +1,8 @@
 #pragma once
 // One robot localizer, ROS-free: what ROS amcl's laserReceived does, as a
-// class both tag_amcl_node and tag_amcl_offline drive with the same inputs,
-// so the node and the offline tool give the same results for the same seed.
+// class tag_amcl_node, tag_amcl_offline and the simulated run feed through
+// one ScanDriver (scan_driver.h), so they give the same results for the
+// same inputs and seed.
 //
 // Per scan: if the odometry moved more than update_min_d / update_min_a since
 // the last filter update (or an update is forced), apply the motion model,
@@ -108,7 +109,7 @@ class Localizer {
   // Seeds matter now: the next one would replace the set (not TRACKING, or
   // requestReseed), or the last one disagreed with the estimate (one more
   // may declare a kidnap). What a tag detector runs at full rate for.
-  bool wantsSeed() const { return seedReplacesSet() || inconsistent_seeds_in_row_ > 0; }
+  bool wantsSeed() const { return seedReplacesSet() || kidnap_monitor_.farSeedsInRow() > 0; }
   // More evidence at every filter update (measurement plugins), in the order
   // added; the localizer shares ownership.
   void addReweighter(std::shared_ptr<ParticleReweighter> reweighter) {
@@ -118,7 +119,7 @@ class Localizer {
 
   // Seeds in a row that disagreed with the estimate (0 after a consistent one
   // or a re-seed): the kidnap monitor's evidence.
-  int inconsistentSeedsInRow() const { return inconsistent_seeds_in_row_; }
+  int inconsistentSeedsInRow() const { return kidnap_monitor_.farSeedsInRow(); }
   // The offset to add to an image stamp before looking its odometry up:
   // the estimate once it reports (estimate_camera_time_offset), else
   // seeding.camera_time_offset.
@@ -197,8 +198,6 @@ class Localizer {
   bool has_pending_seed_ = false;
   TagSeed pending_seed_;
   bool reseed_requested_ = false;
-  int inconsistent_seeds_in_row_ = 0;  // far from the estimate: kidnap evidence
-  int correcting_seeds_in_row_ = 0;    // inconsistent but near: a tracking error
   CameraTimeOffsetEstimator offset_estimator_;
 
   std::vector<std::shared_ptr<ParticleReweighter>> reweighters_;
@@ -207,7 +206,6 @@ class Localizer {
   bool kidnapped_by_seeds_ = false;  // the tag seeds, not the scan, declared KIDNAPPED
   Persistence expansion_trigger_;    // moderate scan conflict while TRACKING
   Persistence expansion_calm_;       // the conflict back down while expanding
-  double kidnapped_since_ = 0.0;  // scan stamp at which KIDNAPPED was declared
   std::string transition_reason_;
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // Runs the Localizer over a recorded bag without a ROS master, as fast as the
 // CPU allows: the same inputs tag_amcl_node sees (scans, tf odom -> base_link,
-// the laser mount from tf) fed to the same core in stamp order.
+// the laser mount from tf) fed through the node's ScanDriver in bag order.
 
 #include <cstdint>
 #include <functional>
@@ -19,10 +19,11 @@ struct BagRunOptions {
   double duration = -1.0;     // s of scans to process (< 0: to the end)
 };
 
-// Per scan: its stamp, the localizer after the scan, the update result and
-// the wall time spent in processScan.
+// Per processed scan (ScanDriver): its stamp, its odometry, the localizer's
+// pose after it, the update result and the wall time in the filter.
 struct ScanRecord {
   double stamp = 0.0;
+  Pose2 odom_pose;
   Pose2 pose_in_map;
   ScanUpdate update;
   double update_ms = 0.0;
@@ -33,6 +34,7 @@ struct BagRunSummary {
   int scans = 0;            // scans read in the range
   int scans_processed = 0;  // scans with odometry available
   int scans_without_odometry = 0;
+  int scans_stale = 0;  // older than the newest processed by more than kStaleScanAge
   int scans_malformed = 0;      // refused by LaserScanProblem
   std::string first_malformed;  // why the first of them was
   int filter_updates = 0;

@@ -27,6 +27,7 @@
 #include <string>
 
 #include "tag_amcl/filter/localizer.h"
+#include "tag_amcl/filter/scan_driver.h"
 #include "tag_amcl/ros/localizer_node_params.h"
 #include "tag_amcl/ros/map_to_odom_stamps.h"
 #include "tag_amcl/ros/measurement_model.h"
@@ -56,6 +57,7 @@ class LocalizerNode {
   void scanReceived(const sensor_msgs::LaserScanConstPtr& msg);
   void processPendingScans();
   void processScan(const sensor_msgs::LaserScanConstPtr& msg);
+  void warnStaleScan(const ros::Time& stamp) const;
   void scanDropped(const sensor_msgs::LaserScanConstPtr& msg, const std::string& why);
   void pollPendingScans(const ros::SteadyTimerEvent&);
   void initialPoseReceived(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg);
@@ -106,6 +108,7 @@ class LocalizerNode {
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   MapToOdomStamps map_to_odom_stamps_{0.0};  // transform_tolerance set once loaded
   std::unique_ptr<ScanQueue> scan_queue_;
+  std::unique_ptr<ScanDriver> scan_driver_;  // stale scans, odometry, Localizer::processScan
   ros::SteadyTimer scan_poll_timer_;  // runs only while scans wait for tf
   ros::Subscriber scan_subscriber_, initial_pose_subscriber_, map_subscriber_, tag_seed_subscriber_;
   ros::Publisher pose_publisher_, particle_publisher_, status_publisher_, scan_fit_publisher_;
@@ -116,7 +119,6 @@ class LocalizerNode {
   diagnostic_updater::Updater diagnostics_;
 
   std::map<std::string, geometry_msgs::Transform> laser_mounts_;  // static per frame
-  ros::Time last_scan_stamp_;
   ros::Time last_clock_;
   ros::WallTime last_particle_publish_;
   ros::WallTime last_time_jump_;
@@ -125,7 +127,6 @@ class LocalizerNode {
   bool map_received_ = false;
   LocalizationState last_state_ = LocalizationState::kUninitialized;
   bool last_seed_wanted_ = true;  // as last published on ~status
-  uint64_t scans_processed_ = 0;
   std::unique_ptr<PoseSaver> pose_saver_;  // save_pose_rate > 0
   std::optional<SavedPoseRecord> saved_record_;  // ~saved_pose as found at start, until used
   ParamValues param_values_;  // every parameter as loaded, then as reconfigured

@@ -205,6 +205,49 @@ INSTANTIATE_TEST_SUITE_P(
                       EvidenceKind{"EvidenceRatio", &LowRatio, "w_fast / w_slow 0.2 < kidnap_min_evidence_ratio 0.5"}),
     [](const ::testing::TestParamInfo<EvidenceKind>& info) { return std::string(info.param.name); });
 
+// The tag-seed counts: kidnap_seed_count refused seeds far from the
+// estimate in a row declare KIDNAPPED (only with detection on), as many near
+// it re-seed; either kind restarts the other's count, and reset() (scan
+// evidence) leaves both and the fallback timer alone.
+TEST(KidnapMonitorSeeds, FarSeedsInARowDeclareNearOnesCorrect) {
+  KidnapMonitorParams params;
+  params.kidnap_seed_count = 2;
+  KidnapMonitor monitor(params);
+  EXPECT_FALSE(monitor.seedFarFromEstimate());
+  EXPECT_FALSE(monitor.seedNearEstimate());  // breaks the far run
+  EXPECT_EQ(monitor.farSeedsInRow(), 0);
+  EXPECT_FALSE(monitor.seedFarFromEstimate());
+  monitor.reset();
+  EXPECT_TRUE(monitor.seedFarFromEstimate());
+  EXPECT_EQ(monitor.farSeedsInRow(), 2);
+  monitor.forgetFarSeeds();
+  EXPECT_EQ(monitor.farSeedsInRow(), 0);
+  EXPECT_FALSE(monitor.seedNearEstimate());
+  EXPECT_TRUE(monitor.seedNearEstimate());
+  monitor.forgetSeeds();
+  EXPECT_EQ(monitor.nearSeedsInRow(), 0);
+
+  params.enabled = false;  // kidnap_detection off: far seeds never declare
+  KidnapMonitor off(params);
+  for (int i = 0; i < 5; ++i) EXPECT_FALSE(off.seedFarFromEstimate());
+  EXPECT_EQ(off.farSeedsInRow(), 5);
+}
+
+TEST(KidnapMonitorSeeds, TheFallbackIsDueOnlyAfterItsTimeout) {
+  KidnapMonitorParams params;
+  KidnapMonitor never(params);  // kidnap_fallback_timeout 0: never
+  never.kidnappedAt(10.0);
+  EXPECT_FALSE(never.fallbackDue(1e9));
+  params.kidnap_fallback_timeout = 5.0;
+  KidnapMonitor monitor(params);
+  monitor.kidnappedAt(10.0);
+  monitor.reset();
+  EXPECT_FALSE(monitor.fallbackDue(15.0));
+  EXPECT_TRUE(monitor.fallbackDue(15.01));
+  monitor.kidnappedAt(20.0);
+  EXPECT_FALSE(monitor.fallbackDue(15.01));
+}
+
 TEST(KidnapMonitor, NominalEvidenceNeverFires) {
   KidnapMonitorParams p = WithRatioTest();
   p.persistence = 1;
