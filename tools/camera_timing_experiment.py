@@ -32,8 +32,12 @@ import re
 import subprocess
 import sys
 
-ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+
+from tag_amcl_tools import programs  # noqa: E402
+from tag_amcl_tools.paths import ROOT  # noqa: E402
+from tag_amcl_tools.plots import pyplot, save_figure  # noqa: E402
+from tag_amcl_tools.sim_runner import single_thread_tag_params  # noqa: E402
 
 SCENARIO = os.path.join(ROOT, "scenarios", "factory_latency.yaml")
 CONFIGS = {
@@ -98,9 +102,7 @@ def run(program, tag_params, config, seed, args):
 
 
 def plot(results, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(11, 4.2), dpi=90, gridspec_kw={"width_ratios": [2, 1]})
     for s, rows in results:
         if s["config"] != "fixed":
@@ -131,9 +133,7 @@ def plot(results, path):
     ax1.set_xticklabels(["before (ideal camera\nassumed)", "estimate + inflation\n(defaults)"], fontsize=8)
     ax1.set_ylabel("false KIDNAPPED")
     ax1.set_title("latency 100 +- 20 ms, rolling shutter 30 ms", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def parse_seeds(text):
@@ -155,10 +155,10 @@ def main():
     args = parser.parse_args()
     if args.duration <= 0 or args.camera_rate <= 0:
         parser.error("--duration and --camera-rate must be > 0")
-    from experiments import runner
     os.makedirs(args.out, exist_ok=True)
-    program = os.path.join(args.bin, "tag_amcl_sim_run") if args.bin else runner.find_program()
-    tag_params = runner.single_thread_tag_params(args.out)
+    program = (os.path.join(args.bin, programs.SIM_RUN) if args.bin
+               else programs.find_program(programs.SIM_RUN))
+    tag_params = single_thread_tag_params(args.out)
     results = []
     for config, seeds in (("baseline", args.baseline_seeds), ("fixed", args.seeds)):
         for seed in seeds:

@@ -29,7 +29,6 @@ docs/figures/corridor_along_error.png, corridor_particles.png (--figures DIR).
 """
 
 import argparse
-import csv
 import json
 import math
 import os
@@ -42,8 +41,13 @@ from concurrent.futures import ThreadPoolExecutor
 
 import yaml
 
-TOOLS = os.path.dirname(os.path.realpath(__file__))
-ROOT = os.path.dirname(TOOLS)
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+
+from tag_amcl_tools import InputFileError  # noqa: E402
+from tag_amcl_tools.paths import ROOT  # noqa: E402
+from tag_amcl_tools.plots import pyplot, save_figure  # noqa: E402
+from tag_amcl_tools.programs import SIM_RUN, program_path  # noqa: E402
+from tag_amcl_tools.sim_run import load_run, percentile  # noqa: E402
 
 GOAL_ALONG_M = 0.10        # the issue: along-corridor error with the plugin
 GOAL_PARTICLE_RATIO = 0.5  # with the heading correction: at most half the particles
@@ -55,15 +59,6 @@ LOST_M = 0.5               # a run whose position error ever exceeds this is los
 NOISY_ALPHA2 = 0.02        # rad^2/m, the noisy odometry's rotation noise from translation
 NOISY_FILTER_ALPHA2 = 0.4  # the filter's odom_alpha2 for it (sd = sqrt(a2) * d per update)
 COMMON_SETS = ["kidnap_detection=false"]
-
-
-class InputError(Exception):
-    """A run CSV missing or malformed; the message names the file."""
-
-
-def default_program():
-    workspace = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
-    return os.path.join(workspace, "devel", "lib", "tag_amcl", "tag_amcl_sim_run")
 
 
 # --- scenarios -----------------------------------------------------------------------
@@ -117,34 +112,13 @@ def run_command(program, scenario, seed, output, landmarks=False, heading=True, 
     return command
 
 
-def read_run(path):
-    """Rows of one tag_amcl_sim_run CSV as dicts of floats (state and reason kept as text)."""
-    if not os.path.isfile(path):
-        raise InputError("%s: missing" % path)
-    rows = []
-    with open(path) as f:
-        for k, row in enumerate(csv.DictReader(f)):
-            try:
-                out = {key: float(row[key]) for key in ("t", "truth_x", "truth_y", "truth_yaw", "x", "y", "yaw",
-                                                          "particles", "has_estimate")}
-                if "heading_hint" in row:
-                    out["heading_hint"] = float(row["heading_hint"])
-                    out["updated"] = float(row["updated"])
-            except (KeyError, TypeError, ValueError) as e:
-                raise InputError("%s: row %d: %s" % (path, k + 2, e))
-            rows.append(out)
-    if not rows:
-        raise InputError("%s: no rows" % path)
-    return rows
-
-
 def run_metrics(rows, straight_end=STRAIGHT_END_S):
-    """Along-corridor (x) and position errors of one run."""
+    """Along-corridor (x) and position errors of one run (rows of sim_run.load_run)."""
     along = [r["x"] - r["truth_x"] for r in rows if r["has_estimate"]]
     position = [math.hypot(r["x"] - r["truth_x"], r["y"] - r["truth_y"]) for r in rows if r["has_estimate"]]
     straight = [r for r in rows if r["has_estimate"] and r["t"] <= straight_end]
     at_end = straight[-1] if straight else rows[-1]
-    hints = [r for r in rows if r.get("updated")]
+    hints = [r for r in rows if "heading_hint" in r and r["updated"]]  # runs with the plugin
     return {
         "along_at_straight_end": at_end["x"] - at_end["truth_x"],
         "along_final": along[-1],
@@ -155,17 +129,6 @@ def run_metrics(rows, straight_end=STRAIGHT_END_S):
         "lost": max(position) > LOST_M,
         "heading_hint_fraction": (sum(r["heading_hint"] for r in hints) / len(hints)) if hints else 0.0,
     }
-
-
-def percentile(values, q):
-    """Linear-interpolated percentile (q in [0, 100]) of a non-empty list."""
-    v = sorted(values)
-    if len(v) == 1:
-        return v[0]
-    k = (len(v) - 1) * q / 100.0
-    lo = int(math.floor(k))
-    hi = min(lo + 1, len(v) - 1)
-    return v[lo] + (v[hi] - v[lo]) * (k - lo)
 
 
 def summarise_along(metrics):
@@ -222,9 +185,7 @@ def along_series(runs):
 
 
 def plot_along(runs_by_variant, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     fig, (ax, box) = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [3, 1]})
     colors = {"lidar": "tab:red", "plugin": "tab:blue"}
     labels = {"lidar": "LiDAR only", "plugin": "LiDAR + landmark plugin"}
@@ -259,15 +220,11 @@ def plot_along(runs_by_variant, path):
     box.set_ylabel("|along error| at t = %.0f s (m)" % STRAIGHT_END_S)
     box.legend(fontsize=8)
     box.grid(alpha=0.3, which="both")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)
 
 
 def plot_particles(summary_by_variant, path, targets=TARGETS_M):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.8))
     styles = {"heading_on": ("tab:green", "with heading correction"),
               "heading_off": ("tab:purple", "without heading correction")}
@@ -295,9 +252,7 @@ def plot_particles(summary_by_variant, path, targets=TARGETS_M):
     ax.set_title("corridor, noisy odometry heading (alpha2 = %g rad$^2$/m): LiDAR + plugin" % NOISY_ALPHA2)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)
 
 
 # --- tables --------------------------------------------------------------------------
@@ -362,7 +317,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--output", default=os.path.join(ROOT, "build", "corridor_experiment"))
     parser.add_argument("--figures", default=os.path.join(ROOT, "docs", "figures"))
-    parser.add_argument("--program", default=default_program())
+    parser.add_argument("--program", default=program_path(SIM_RUN))
     parser.add_argument("--seeds", type=int, default=len(SEEDS))
     parser.add_argument("--particles", default=",".join(str(n) for n in PARTICLES))
     parser.add_argument("--jobs", type=int, default=1)
@@ -413,7 +368,7 @@ def main(argv=None):
                     print("corridor_experiment: %d / %d runs (%.0f s)" % (k + 1, len(jobs), time.monotonic() - started),
                           flush=True)
 
-    runs = {name: read_run(os.path.join(runs_dir, name + ".csv")) for name, _ in jobs}
+    runs = {name: load_run(os.path.join(runs_dir, name + ".csv")) for name, _ in jobs}
     summary = {"seeds": len(seeds), "straight_end_s": STRAIGHT_END_S, "noisy_alpha2": NOISY_ALPHA2,
                "noisy_filter_alpha2": NOISY_FILTER_ALPHA2, "along": {}, "particles": {}, "needed": []}
     along_runs = {}
@@ -447,6 +402,6 @@ def main(argv=None):
 if __name__ == "__main__":
     try:
         sys.exit(main())
-    except InputError as e:
+    except InputFileError as e:
         print("corridor_experiment: %s" % e, file=sys.stderr)
         sys.exit(2)

@@ -18,19 +18,16 @@ import re
 import subprocess
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
-from plot_trajectory import draw_map, load_map  # noqa: E402
 from tag_amcl_tools import InputFileError  # noqa: E402
+from tag_amcl_tools.paths import ROOT  # noqa: E402
+from tag_amcl_tools.plots import draw_map, load_map, pyplot, save_figure  # noqa: E402
+from tag_amcl_tools.programs import SIM_RUN, program_path  # noqa: E402
 from tag_amcl_tools.sim_run import (kidnap_timings, load_run, percentile, state_changes,  # noqa: E402
                                     teleport_times)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+plt = pyplot()
 STATE_COLOURS = {"UNINITIALIZED": "0.6", "GLOBAL": "tab:purple", "CONVERGING": "tab:orange",
                  "TRACKING": "tab:green", "KIDNAPPED": "tab:red"}
 
@@ -38,8 +35,7 @@ STATE_COLOURS = {"UNINITIALIZED": "0.6", "GLOBAL": "tab:purple", "CONVERGING": "
 def parse_args():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    ws = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
-    parser.add_argument("--program", default=os.path.join(ws, "devel", "lib", "tag_amcl", "tag_amcl_sim_run"))
+    parser.add_argument("--program", default=program_path(SIM_RUN))
     parser.add_argument("--scenario", default="factory_kidnap", help="scenarios/NAME.yaml")
     parser.add_argument("--tag-map", help="default: config/tags/<world>.yaml")
     parser.add_argument("--params", default=os.path.join(ROOT, "config", "robotino.yaml"))
@@ -168,9 +164,7 @@ def plot_map(rows, map_path, path, title):
     ax.set_ylabel("y (m)")
     ax.set_title(title)
     ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path, dpi=130)
 
 
 def plot_timeline(rows, path, title):
@@ -200,9 +194,7 @@ def plot_timeline(rows, path, title):
     axes[2].set_ylabel("state")
     axes[2].set_xlabel("simulated time (s)")
     axes[0].set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path, dpi=130)
 
 
 def main():

@@ -31,16 +31,15 @@ import re
 import subprocess
 import sys
 
-import yaml
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
-TOOLS = os.path.dirname(os.path.realpath(__file__))
-ROOT = os.path.dirname(TOOLS)
-sys.path.insert(0, TOOLS)
-
+from tag_amcl_tools.benchmark_case import load_case  # noqa: E402
+from tag_amcl_tools.paths import BENCHMARK_DATA, ROOT, TOOLS  # noqa: E402
+from tag_amcl_tools.plots import pyplot, save_figure  # noqa: E402
+from tag_amcl_tools.programs import OFFLINE, program_path  # noqa: E402
 from tag_amcl_tools.relations import load_relations, score  # noqa: E402
 from tag_amcl_tools.trajectory import load_trajectory  # noqa: E402
 
-DATA = os.path.join(os.path.dirname(ROOT), "shared", "data", "benchmark2d")
 CONFIGS = {
     "off": ["kidnap_detection=false"],
     "default": [],
@@ -49,14 +48,9 @@ CONFIGS = {
 }
 
 
-def offline_binary():
-    workspace = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
-    return os.path.join(workspace, "devel", "lib", "tag_amcl", "tag_amcl_offline")
-
-
 def run_case(case_dir, bag, seed, config, out_csv, extra=()):
-    case = yaml.safe_load(open(os.path.join(case_dir, "case.yaml")))
-    cmd = [offline_binary(), "--bag", bag, "--params", os.path.join(DATA, "params_diff.yaml"),
+    case = load_case(case_dir)
+    cmd = [program_path(OFFLINE), "--bag", bag, "--params", os.path.join(BENCHMARK_DATA, "params_diff.yaml"),
            "--map", os.path.join(case_dir, case["map"]), "--output", out_csv,
            "--initial-pose"] + [str(v) for v in case["initial_pose"]] + ["--set", f"random_seed={seed}"]
     for kv in list(CONFIGS[config]) + list(extra):
@@ -73,7 +67,7 @@ def run_case(case_dir, bag, seed, config, out_csv, extra=()):
 
 
 def cluttered_bag(case_dir, name, fraction, out_dir):
-    bag = os.path.join(case_dir, yaml.safe_load(open(os.path.join(case_dir, "case.yaml")))["bag"])
+    bag = os.path.join(case_dir, load_case(case_dir)["bag"])
     if fraction == 0.0:
         return bag, 0.0
     path = os.path.join(out_dir, f"{name}_clutter{fraction:g}.bag")
@@ -89,8 +83,8 @@ def drift(args):
     print("| case | odom_alpha1-4 | `kidnap_detection: false` | default: kidnaps (recovered) per seed; error |")
     print("|---|---:|---|---|")
     for name in args.cases:
-        case_dir = os.path.join(DATA, name)
-        case = yaml.safe_load(open(os.path.join(case_dir, "case.yaml")))
+        case_dir = os.path.join(BENCHMARK_DATA, name)
+        case = load_case(case_dir)
         bag = os.path.join(args.out, f"{name}_biased.bag")
         subprocess.run([sys.executable, os.path.join(TOOLS, "corrupt_odometry.py"), os.path.join(case_dir, case["bag"]),
                         bag, "--scale", "1.05", "--yaw-per-m", "0.03"], check=True, capture_output=True)
@@ -112,9 +106,7 @@ def drift(args):
 
 
 def plot(rows, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     cases = sorted({r["case"] for r in rows})
     fig, axes = plt.subplots(2, len(cases), figsize=(5.5 * len(cases), 7), squeeze=False)
     styles = {"off": ("k", "o", "kidnap_detection: false"), "default": ("tab:green", "s", "default (issue 12)"),
@@ -140,8 +132,7 @@ def plot(rows, path):
             ax.set_xlabel("beams shortened by synthetic clutter (%)")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    save_figure(fig, path, dpi=90)
 
 
 def main(argv=None):
@@ -153,15 +144,15 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "kidnap_clutter"))
     ap.add_argument("--drift", action="store_true", help="biased odometry, alphas right and too small")
     args = ap.parse_args(argv)
-    if not os.path.isdir(DATA):
-        print(f"kidnap_clutter_experiment: {DATA} is missing (the shared benchmark data)", file=sys.stderr)
+    if not os.path.isdir(BENCHMARK_DATA):
+        print(f"kidnap_clutter_experiment: {BENCHMARK_DATA} is missing (the shared benchmark data)", file=sys.stderr)
         return 2
     if args.drift:
         return drift(args)
     os.makedirs(args.out, exist_ok=True)
     rows = []
     for name in args.cases:
-        case_dir = os.path.join(DATA, name)
+        case_dir = os.path.join(BENCHMARK_DATA, name)
         for fraction in args.fractions:
             bag, share = cluttered_bag(case_dir, name, fraction, args.out)
             for config in args.configs:

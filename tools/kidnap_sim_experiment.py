@@ -30,10 +30,10 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
-TOOLS = os.path.dirname(os.path.realpath(__file__))
-ROOT = os.path.dirname(TOOLS)
-sys.path.insert(0, TOOLS)
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
+from tag_amcl_tools.paths import ROOT  # noqa: E402
+from tag_amcl_tools.programs import SIM_RUN, program_path  # noqa: E402
 from tag_amcl_tools.sim_run import load_run  # noqa: E402
 
 KIDNAP_T = 21.0
@@ -42,13 +42,8 @@ LEGACY = ["kidnap_min_scan_fit=0.6", "kidnap_max_scan_conflict=1", "kidnap_recov
           "kidnap_fallback_timeout=10", "kidnap_persistence_distance=0"]
 
 
-def binary():
-    workspace = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
-    return os.path.join(workspace, "devel", "lib", "tag_amcl", "tag_amcl_sim_run")
-
-
 def run(scenario, method, seed, out_csv, sets=(), camera_rate=None):
-    cmd = [binary(), "--scenario", os.path.join(ROOT, "scenarios", scenario + ".yaml"),
+    cmd = [program_path(SIM_RUN), "--scenario", os.path.join(ROOT, "scenarios", scenario + ".yaml"),
            "--params", os.path.join(ROOT, "config", "robotino.yaml"), "--method", method,
            "--seed", str(seed), "--output", out_csv]
     if method == "proposed":

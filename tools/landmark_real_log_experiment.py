@@ -29,30 +29,19 @@ import subprocess
 import sys
 
 import numpy as np
-import yaml
 
-TOOLS = os.path.dirname(os.path.realpath(__file__))
-ROOT = os.path.dirname(TOOLS)
-sys.path.insert(0, TOOLS)
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
-from tag_amcl_tools import InputFileError  # noqa: E402
+from tag_amcl_tools import InputFileError, benchmark_case  # noqa: E402
+from tag_amcl_tools.paths import BENCHMARK_DATA, ROOT  # noqa: E402
+from tag_amcl_tools.programs import OFFLINE, program_path  # noqa: E402
 from tag_amcl_tools.relations import load_relations, score  # noqa: E402
 from tag_amcl_tools.trajectory import load_trajectory  # noqa: E402
 
-DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data", "benchmark2d"))
-
-
-def offline_binary():
-    workspace = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
-    return os.path.join(workspace, "devel", "lib", "tag_amcl", "tag_amcl_offline")
-
 
 def load_case(name):
-    case_dir = os.path.join(DATA, name)
-    with open(os.path.join(case_dir, "case.yaml")) as f:
-        case = yaml.safe_load(f)
-    case["dir"] = case_dir
-    return case
+    """A case of the shared benchmark data, by name."""
+    return benchmark_case.load_case(os.path.join(BENCHMARK_DATA, name))
 
 
 def parse_configs(configs, config_sets):
@@ -75,7 +64,7 @@ def parse_configs(configs, config_sets):
 
 def run_offline(bag, case, params, config, seed, output, initial_pose=None, extra=()):
     pose = initial_pose if initial_pose is not None else case["initial_pose"]
-    cmd = [offline_binary(), "--bag", bag, "--params", params, "--map", os.path.join(case["dir"], case["map"]),
+    cmd = [program_path(OFFLINE), "--bag", bag, "--params", params, "--map", os.path.join(case["dir"], case["map"]),
            "--initial-pose", *(repr(float(v)) for v in pose), "--output", output,
            "--set", f"random_seed={seed}", "--set", "kidnap_detection=false"]
     if config is not None:
@@ -360,15 +349,15 @@ def main():
     parser.add_argument("--duration", type=float, default=60.0, help="corridor: s")
     parser.add_argument("--scale", type=float, default=0.15, help="corridor: along-corridor odometry error")
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    parser.add_argument("--params", default=os.path.join(DATA, "params_diff.yaml"))
+    parser.add_argument("--params", default=os.path.join(BENCHMARK_DATA, "params_diff.yaml"))
     parser.add_argument("--config", action="append", default=[], metavar="NAME=PLUGIN.yaml")
     parser.add_argument("--config-set", action="append", default=[], metavar="NAME:KEY=VALUE")
     parser.add_argument("--output", default=os.path.join(ROOT, "build", "landmark_real_log"))
     args = parser.parse_args()
     try:
         configs = parse_configs(args.config, args.config_set)
-        if not os.path.exists(offline_binary()):
-            raise InputFileError(f"{offline_binary()}: not built (scripts/build.sh)")
+        if not os.path.exists(program_path(OFFLINE)):
+            raise InputFileError(f"{program_path(OFFLINE)}: not built (scripts/build.sh)")
         os.makedirs(args.output, exist_ok=True)
         rows = {"whole": whole, "corridor": corridor, "diagnose": diagnose}[args.mode](args, configs)
     except InputFileError as error:

@@ -14,33 +14,14 @@ import subprocess
 import sys
 import time
 
-import yaml
-
-TOOLS = os.path.dirname(os.path.realpath(__file__))
-ROOT = os.path.dirname(TOOLS)
-sys.path.insert(0, TOOLS)
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
 from tag_amcl_tools import InputFileError  # noqa: E402
+from tag_amcl_tools.benchmark_case import load_case  # noqa: E402
+from tag_amcl_tools.paths import ROOT, TOOLS  # noqa: E402
+from tag_amcl_tools.programs import OFFLINE, program_path  # noqa: E402
 from tag_amcl_tools.relations import load_relations, score  # noqa: E402
 from tag_amcl_tools.trajectory import load_trajectory  # noqa: E402
-
-
-def default_offline_binary():
-    workspace = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
-    return os.path.join(workspace, "devel", "lib", "tag_amcl", "tag_amcl_offline")
-
-
-def load_case(case_dir):
-    path = os.path.join(case_dir, "case.yaml")
-    try:
-        with open(path) as case_file:
-            case = yaml.safe_load(case_file)
-    except OSError as error:
-        raise InputFileError(f"{path}: cannot read ({error.strerror})") from error
-    for key in ("name", "bag", "relations", "map", "initial_pose"):
-        if key not in case:
-            raise InputFileError(f"{path}: missing key '{key}'")
-    return case
 
 
 def parse_offline_summary(text):
@@ -69,7 +50,7 @@ def main():
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a parameter (repeatable)")
-    parser.add_argument("--offline", default=default_offline_binary(), help="tag_amcl_offline binary")
+    parser.add_argument("--offline", default=program_path(OFFLINE), help="tag_amcl_offline binary")
     parser.add_argument("--no-plot", action="store_true")
     args = parser.parse_args()
 

@@ -20,7 +20,11 @@ import sys
 
 import numpy as np
 
-ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+
+from tag_amcl_tools.paths import ROOT  # noqa: E402
+from tag_amcl_tools.plots import pyplot, save_figure  # noqa: E402
+
 RES = 0.05
 
 FREE, OCCUPIED, UNKNOWN = 254, 0, 205
@@ -521,9 +525,7 @@ def write(path, content, check, changed):
 
 
 def plot(world, robot_lines, directory):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     image = world.grid()
     extent = (world.origin[0], world.origin[0] + world.size[0], world.origin[1], world.origin[1] + world.size[1])
     fig, ax = plt.subplots(figsize=(6, 6 * world.size[1] / world.size[0] + 0.6), dpi=80)
@@ -544,9 +546,7 @@ def plot(world, robot_lines, directory):
     ax.set_title(world.name)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(directory, world.name + "_map.png"))
-    plt.close(fig)
+    save_figure(fig, os.path.join(directory, world.name + "_map.png"))
 
 
 def main():

@@ -10,63 +10,15 @@ import argparse
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.image  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.transforms  # noqa: E402
-import numpy as np  # noqa: E402
-import yaml  # noqa: E402
+import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
 from tag_amcl_tools import InputFileError  # noqa: E402
+from tag_amcl_tools.plots import draw_map, load_map, pyplot  # noqa: E402
 from tag_amcl_tools.trajectory import load_trajectory  # noqa: E402
 
-FREE_GREY, UNKNOWN_GREY, OCCUPIED_GREY = 1.0, 0.8, 0.3
-MAP_KEYS = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
-
-
-def load_map(yaml_path):
-    """Return (grey image in [0, 1], resolution, origin x, y, yaw) of a map_server map."""
-    try:
-        with open(yaml_path) as yaml_file:
-            spec = yaml.safe_load(yaml_file)
-    except OSError as error:
-        raise InputFileError(f"{yaml_path}: cannot read ({error.strerror})") from error
-    except yaml.YAMLError as error:
-        raise InputFileError(f"{yaml_path}: not valid YAML") from error
-    missing = [key for key in MAP_KEYS if not isinstance(spec, dict) or key not in spec]
-    if missing:
-        raise InputFileError(f"{yaml_path}: missing key(s) {', '.join(missing)}")
-    try:
-        resolution = float(spec["resolution"])
-        origin_x, origin_y, origin_yaw = (float(value) for value in spec["origin"])
-        occupied_thresh, free_thresh = float(spec["occupied_thresh"]), float(spec["free_thresh"])
-    except (TypeError, ValueError) as error:
-        raise InputFileError(f"{yaml_path}: resolution, origin [x, y, yaw] and "
-                             "thresholds must be numbers") from error
-
-    image_path = os.path.join(os.path.dirname(os.path.abspath(yaml_path)), spec["image"])
-    try:
-        pixels = matplotlib.image.imread(image_path)
-    except (OSError, ValueError) as error:
-        raise InputFileError(f"{image_path}: cannot read map image ({error})") from error
-    occupancy = _occupancy(pixels, bool(spec["negate"]))
-    grey = np.full(occupancy.shape, UNKNOWN_GREY)
-    grey[occupancy > occupied_thresh] = OCCUPIED_GREY
-    grey[occupancy < free_thresh] = FREE_GREY
-    return grey, resolution, origin_x, origin_y, origin_yaw
-
-
-def _occupancy(pixels, negate):
-    """Occupancy probability per pixel as map_server computes it (dark = occupied)."""
-    if np.issubdtype(pixels.dtype, np.integer):
-        pixels = pixels / np.iinfo(pixels.dtype).max
-    if pixels.ndim == 3:  # map_server averages the colour channels and ignores alpha
-        pixels = pixels[..., :3].mean(axis=2)
-    return pixels if negate else 1.0 - pixels
+plt = pyplot()
 
 
 def parse_args():
@@ -82,18 +34,6 @@ def parse_args():
                         help="m around the trajectories when cropping (default %(default)s)")
     parser.add_argument("--dpi", type=int, default=150)
     return parser.parse_args()
-
-
-def draw_map(axes, grey, resolution, origin_x, origin_y, origin_yaw):
-    """The origin is the lower-left pixel's corner and the image's first row is the top."""
-    height, width = grey.shape
-    extent = (origin_x, origin_x + width * resolution, origin_y, origin_y + height * resolution)
-    image = axes.imshow(grey, cmap="gray", vmin=0.0, vmax=1.0, origin="upper", extent=extent,
-                        interpolation="nearest")
-    if origin_yaw:
-        rotation = matplotlib.transforms.Affine2D().rotate_around(origin_x, origin_y, origin_yaw)
-        image.set_transform(rotation + axes.transData)
-    return extent
 
 
 def draw_trajectory(axes, trajectory, label, colour, line_width):

@@ -32,15 +32,18 @@ import statistics
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
 import numpy as np  # noqa: E402
 
-from experiments import analysis, plots, report, runner  # noqa: E402
-from experiments import scenario as scn  # noqa: E402
-from experiments import tagmap  # noqa: E402
+from tag_amcl_tools import experiment_figures as plots  # noqa: E402
+from tag_amcl_tools import programs, tag_map  # noqa: E402
+from tag_amcl_tools import scenario as scn  # noqa: E402
+from tag_amcl_tools import sim_run_statistics as analysis  # noqa: E402
+from tag_amcl_tools import sim_runner as runner  # noqa: E402
+from tag_amcl_tools import tables as report  # noqa: E402
+from tag_amcl_tools.paths import ROOT  # noqa: E402
 
-ROOT = runner.ROOT
 EXPERIMENTS = ("cases", "trap", "sweep", "kidnap", "nominal")
 CASE_METHODS = ("classic", "classic_prob", "proposed")
 LABELS = {m: runner.METHODS[m]["label"] for m in runner.METHODS}
@@ -69,7 +72,7 @@ class Context:
         self.out = os.path.abspath(args.out)
         self.figures = os.path.join(self.out, "figures")
         os.makedirs(self.figures, exist_ok=True)
-        self.program = runner.find_program(args.bin_dir)
+        self.program = programs.find_program(programs.SIM_RUN, args.bin_dir)
         self.tag_params = runner.single_thread_tag_params(self.out)
         self.extra = dict(kv.split("=", 1) for kv in args.set)
         self.tables = {}   # name -> markdown
@@ -142,7 +145,7 @@ def experiment_cases(ctx):
                                   "%s: particles at the path points (paper Fig. 15%s)" % (title, "" if w == "factory" else ", for the trap"), by_method, LABELS)
         plots.error_along_path(ctx.figure("exp_%s_error" % w), "%s: pose error along the path" % title,
                                data, LABELS, points)
-        tags = [(t[3], t[4]) for t in tagmap.tags_of(sc)]
+        tags = [(t[3], t[4]) for t in tag_map.tags_of(sc)]
         plots.paths_on_map(ctx.figure("exp_%s_paths" % w),
                            "%s: true path and estimates (paper Fig. %s)" % (title, "13" if w == "factory" else "16"),
                            scn.map_yaml(sc), data, LABELS, points, tags)

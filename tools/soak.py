@@ -36,9 +36,13 @@ import time
 
 import yaml
 
-TOOLS = os.path.dirname(os.path.realpath(__file__))
-ROOT = os.path.dirname(TOOLS)
-DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data", "benchmark2d"))
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+
+from tag_amcl_tools.benchmark_case import load_case  # noqa: E402
+from tag_amcl_tools.paths import BENCHMARK_DATA, ROOT  # noqa: E402
+from tag_amcl_tools.plots import pyplot, save_figure  # noqa: E402
+from tag_amcl_tools.programs import program_path  # noqa: E402
+
 CLK_TCK = os.sysconf("SC_CLK_TCK")
 KIDNAP_EVERY = 600.0  # s of simulated time
 KIDNAP_DETECT_WITHIN = 30.0
@@ -52,12 +56,8 @@ def free_port():
         return s.getsockname()[1]
 
 
-def workspace():
-    return os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
-
-
 def program(name):
-    path = os.path.join(workspace(), "devel", "lib", "tag_amcl", name)
+    path = program_path(name)
     if not os.path.exists(path):
         sys.exit(f"soak: {path} is not built (scripts/build.sh)")
     return path
@@ -289,9 +289,7 @@ def cpu_per_scan_ms(samples, node, first, last):
 
 
 def plot(samples, nodes, path, time_key, title):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     t0 = samples[0][time_key]
     t = [(r[time_key] - t0) / 60.0 for r in samples]
     fig, (a, b) = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
@@ -316,8 +314,7 @@ def plot(samples, nodes, path, time_key, title):
     b.set_xlabel("simulated minutes" if time_key == "ros" else "wall minutes")
     b.legend()
     b.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    save_figure(fig, path, dpi=90)
 
 
 def run_sim(args):
@@ -367,13 +364,12 @@ def run_sim(args):
 
 
 def run_intel(args):
-    with open(os.path.join(DATA, "intel", "case.yaml")) as f:
-        case = yaml.safe_load(f)
-    with open(os.path.join(DATA, "params_diff.yaml")) as f:
+    case = load_case(os.path.join(BENCHMARK_DATA, "intel"))
+    with open(os.path.join(BENCHMARK_DATA, "params_diff.yaml")) as f:
         params = yaml.safe_load(f)
-    params["map_file"] = os.path.join(DATA, "intel", case["map"])
+    params["map_file"] = os.path.join(BENCHMARK_DATA, "intel", case["map"])
     params["initial_pose_x"], params["initial_pose_y"], params["initial_pose_a"] = case["initial_pose"]
-    bag = os.path.join(DATA, "intel", case["bag"])
+    bag = os.path.join(BENCHMARK_DATA, "intel", case["bag"])
     if not os.path.exists(bag):
         sys.exit(f"soak: {bag} is missing (../shared/data)")
     system = System(args.output)

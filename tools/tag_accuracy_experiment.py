@@ -32,8 +32,12 @@ import sys
 import time
 from collections import OrderedDict
 
-TOOLS = os.path.dirname(os.path.realpath(__file__))
-ROOT = os.path.dirname(TOOLS)
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+
+from tag_amcl_tools import InputFileError  # noqa: E402
+from tag_amcl_tools.paths import ROOT  # noqa: E402
+from tag_amcl_tools.plots import pyplot, save_figure  # noqa: E402
+from tag_amcl_tools.programs import TAG_ACCURACY, program_path  # noqa: E402
 
 # The issue's goals (issue 4, "What it must show").
 GOAL_DUAL_YAW_STD_DEG = 0.5
@@ -45,15 +49,6 @@ GOAL_SINGLE_OVER_DUAL = 3.0
 DEFAULT_EXTRA_TAGS = ["2,0,0.9,0.45,0", "3,0,-0.9,0.45,0"]
 EXTRA_DIR = "extra_tags"
 MULTI_EXTRA = "multi (extra tags)"
-
-
-class InputError(Exception):
-    """A CSV that is missing, malformed or empty; the message names the file."""
-
-
-def default_program():
-    workspace = os.environ.get("TAG_AMCL_WS", os.path.join(ROOT, "build", ".ws"))
-    return os.path.join(workspace, "devel", "lib", "tag_amcl", "tag_amcl_tag_accuracy")
 
 
 def wrap_angle(a):
@@ -77,12 +72,12 @@ def read_csv(path, required):
         with open(path, newline="") as handle:
             rows = list(csv.DictReader(handle))
     except OSError as error:
-        raise InputError(f"{path}: cannot read ({error.strerror})") from error
+        raise InputFileError(f"{path}: cannot read ({error.strerror})") from error
     if not rows:
-        raise InputError(f"{path}: no rows")
+        raise InputFileError(f"{path}: no rows")
     missing = [key for key in required if key not in rows[0]]
     if missing:
-        raise InputError(f"{path}: missing column(s) {', '.join(missing)}")
+        raise InputFileError(f"{path}: missing column(s) {', '.join(missing)}")
     return rows
 
 
@@ -90,7 +85,7 @@ def number(row, key, path, line):
     try:
         return float(row[key])
     except (TypeError, ValueError) as error:
-        raise InputError(f"{path}:{line}: column {key} is not a number ({row[key]!r})") from error
+        raise InputFileError(f"{path}:{line}: column {key} is not a number ({row[key]!r})") from error
 
 
 POSE_COLUMNS = ("distance", "repetition", "method", "ok", "true_x", "true_y", "true_yaw",
@@ -117,7 +112,7 @@ def load_pose_errors(path):
             dy = number(row, "est_y", path, line) - number(row, "true_y", path, line)
             dyaw = wrap_angle(number(row, "est_yaw", path, line) - number(row, "true_yaw", path, line))
             if not all(math.isfinite(v) for v in (dx, dy, dyaw)):
-                raise InputError(f"{path}:{line}: a solved row with a non-finite pose")
+                raise InputFileError(f"{path}:{line}: a solved row with a non-finite pose")
             entry.update(err_x=dx, err_y=dy, err_yaw_deg=math.degrees(dyaw), err_pos=math.hypot(dx, dy))
             # The solver's own (propagated) standard deviations, when written.
             for key in ("sigma_x", "sigma_y", "sigma_yaw"):
@@ -331,9 +326,7 @@ def markdown_tables(pose_summary, tag_summary, checks, multi_is_dual):
 
 
 def plot(pose_summary, tag_summary, multi_is_dual, path, title):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     methods = [m for m in pose_summary if not (m == "multi" and multi_is_dual)]
     styles = {"dual": ("tab:blue", "o"), "multi": ("tab:green", "^"), MULTI_EXTRA: ("tab:green", "^")}
@@ -373,14 +366,12 @@ def plot(pose_summary, tag_summary, multi_is_dual, path, title):
     for ax in axes[1]:
         ax.set_xlabel("distance camera – tags (m)")
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    save_figure(fig, path, dpi=90)
 
 
 def run_program(args, output_dir, extra_tags):
     if not os.path.exists(args.program):
-        raise InputError(f"{args.program}: not built (TAG_AMCL_WS=... scripts/build.sh tag_amcl_tag_accuracy)")
+        raise InputFileError(f"{args.program}: not built (TAG_AMCL_WS=... scripts/build.sh tag_amcl_tag_accuracy)")
     os.makedirs(output_dir, exist_ok=True)
     command = [args.program, "--scenario", args.scenario, "--output-dir", output_dir,
                "--repetitions", str(args.repetitions), "--jitter-xy", str(args.jitter_xy),
@@ -425,7 +416,7 @@ def load_runs(csv_dir):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--program", default=default_program(), help="tag_amcl_tag_accuracy binary")
+    parser.add_argument("--program", default=program_path(TAG_ACCURACY), help="tag_amcl_tag_accuracy binary")
     parser.add_argument("--scenario", default=os.path.join(ROOT, "scenarios", "distance_sweep.yaml"))
     parser.add_argument("--output-dir", default=os.path.join(ROOT, "build", "experiments", "tag_accuracy"))
     parser.add_argument("--repetitions", type=int, default=30)
@@ -458,7 +449,7 @@ def main():
                                                args.extra_tag or DEFAULT_EXTRA_TAGS)
             csv_dir = output_dir
         pose_rows, tag_rows = load_runs(csv_dir)
-    except InputError as error:
+    except InputFileError as error:
         print(f"tag_accuracy_experiment: {error}", file=sys.stderr)
         return 2
     except (RuntimeError, OSError) as error:

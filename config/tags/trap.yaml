@@ -1,7 +1,7 @@
 # Tag map of the trap world (scenarios/trap.yaml): the dual tag on the front
 # face of each station, ids[0] on the left and ids[1] on the right as seen facing
 # the machine. Derived from the station footprints there by
-# tools/experiments/tagmap.py (face centre = center + normal * depth / 2, tags at
+# tools/make_tag_map.py (face centre = center + normal * depth / 2, tags at
 # -/+ spacing / 2 along the face; src/sim/world.cpp). Keys: config/tags/factory.yaml.
 tags:
   - {id: 0, family: tag36h11, size: 0.16, x: -2.2, y: -0.3, z: 0.45, yaw: "0deg", station: S1}

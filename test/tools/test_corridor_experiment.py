@@ -13,6 +13,7 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO_ROOT / "tools"))
 
 import corridor_experiment as experiment  # noqa: E402
+from tag_amcl_tools.sim_run import load_run  # noqa: E402
 
 HEADER = ("t,truth_x,truth_y,truth_yaw,has_estimate,x,y,yaw,state,particles,sigma_x,sigma_y,sigma_yaw,"
           "updated,seed,scan_fit,kidnap_declared,fell_back,reason")
@@ -28,7 +29,7 @@ def write_run(path, errors, landmarks=False, hints=None):
             row += ",2,5,%d,0.0" % (hints[k] if hints else 0)
         lines.append(row)
     path.write_text("\n".join(lines) + "\n")
-    return experiment.read_run(str(path))
+    return load_run(str(path))
 
 
 def test_run_metrics_by_hand(tmp_path):
@@ -77,12 +78,6 @@ def test_particles_needed_takes_the_smallest_count_from_which_all_pass():
     assert experiment.particles_needed(summary, 0.06) is None
 
 
-def test_percentile():
-    assert experiment.percentile([1, 2, 3, 4], 50) == pytest.approx(2.5)
-    assert experiment.percentile([5], 90) == 5
-    assert experiment.percentile([0, 10], 90) == pytest.approx(9.0)
-
-
 def test_noisy_heading_scenario(tmp_path):
     path = experiment.noisy_heading_scenario(str(REPO_ROOT / "scenarios" / "corridor.yaml"), str(tmp_path), 0.03)
     s = yaml.safe_load(Path(path).read_text())
@@ -93,15 +88,6 @@ def test_noisy_heading_scenario(tmp_path):
     assert odometry["translation_scale"] == 1.01  # the systematic part is kept
     assert Path(s["world"]["map"]).is_absolute() and Path(s["world"]["map"]).exists()
     assert Path(s["sensors"]["omnicam"]["calibration"]).exists()
-
-
-def test_read_run_names_the_file(tmp_path):
-    with pytest.raises(experiment.InputError, match="missing"):
-        experiment.read_run(str(tmp_path / "none.csv"))
-    bad = tmp_path / "bad.csv"
-    bad.write_text(HEADER + "\n1,2,3\n")
-    with pytest.raises(experiment.InputError, match="bad.csv: row 2"):
-        experiment.read_run(str(bad))
 
 
 def test_needed_cells_bound_by_the_counts_tested():

@@ -15,8 +15,9 @@ TOOLS_DIR = REPO_ROOT / "tools"
 SYSTEM_PYTHON = "/usr/bin/python3"  # the PATH python may lack matplotlib
 sys.path.insert(0, str(TOOLS_DIR))
 
-from experiments import analysis, runner, tagmap  # noqa: E402
-from experiments import scenario as scn  # noqa: E402
+from tag_amcl_tools import programs, tag_map  # noqa: E402
+from tag_amcl_tools import scenario as scn  # noqa: E402
+from tag_amcl_tools import sim_run_statistics as analysis  # noqa: E402
 
 HEADER = ("t,truth_x,truth_y,truth_yaw,has_estimate,x,y,yaw,state,particles,sigma_x,sigma_y,"
           "sigma_yaw,updated,seed,scan_fit,kidnap_declared,fell_back,reason\n")
@@ -49,7 +50,7 @@ def test_path_points_are_the_waypoint_holds():
 def test_tag_maps_derived_from_the_stations():
     """The derivation reproduces the hand-checked factory map and the committed trap map."""
     for world in ("factory", "trap"):
-        derived = tagmap.tag_map_yaml(scn.load(str(REPO_ROOT / "scenarios" / (world + ".yaml"))), [])
+        derived = tag_map.tag_map_yaml(scn.load(str(REPO_ROOT / "scenarios" / (world + ".yaml"))), [])
         committed = (REPO_ROOT / "config" / "tags" / (world + ".yaml")).read_text()
         lines = [l for l in committed.splitlines() if l.startswith("  - ")]
         assert derived.splitlines()[1:] == lines, world
@@ -108,7 +109,7 @@ def test_nominal_stats_windows(tmp_path):
 
 def test_tiny_end_to_end(tmp_path):
     try:
-        runner.find_program()
+        programs.find_program(programs.SIM_RUN)
     except SystemExit as e:
         pytest.skip(str(e))
     out = tmp_path / "exp"

@@ -16,6 +16,7 @@ SYSTEM_PYTHON = "/usr/bin/python3"  # the PATH python may lack matplotlib
 sys.path.insert(0, str(TOOLS_DIR))
 
 import tag_accuracy_experiment as experiment  # noqa: E402
+from tag_amcl_tools import InputFileError  # noqa: E402
 
 POSE_HEADER = ("distance,repetition,method,ok,n_tags,true_x,true_y,true_yaw,est_x,est_y,est_yaw,"
                "sigma_x,sigma_y,sigma_yaw,why_not\n")
@@ -160,7 +161,7 @@ def test_tag_errors_along_and_across_the_line_of_sight(tmp_path):
 def test_missing_column_names_the_file(tmp_path):
     path = tmp_path / "poses.csv"
     path.write_text("distance,repetition,method\n1,0,dual\n")
-    with pytest.raises(experiment.InputError, match="poses.csv: missing column"):
+    with pytest.raises(InputFileError, match="poses.csv: missing column"):
         experiment.load_pose_errors(str(path))
 
 

@@ -2,8 +2,10 @@
 
 Columns: t, truth_x, truth_y, truth_yaw, has_estimate, x, y, yaw, state,
 particles, sigma_x, sigma_y, sigma_yaw, updated, seed, scan_fit, scan_conflict,
-scan_support, kidnap_declared, fell_back, recovered, kidnap_cleared, expanded, reason
-(src/nodes/tag_amcl_sim_run_main.cpp).
+scan_support, kidnap_declared, fell_back, recovered, kidnap_cleared, expanded, reason,
+then with --landmarks lines, points, heading_hint, heading_offset
+(src/nodes/tag_amcl_sim_run_main.cpp). The one reader of it: every tool loads
+runs through load_run.
 """
 
 import csv
@@ -21,6 +23,9 @@ INTS = ("has_estimate", "particles", "updated", "kidnap_declared", "fell_back")
 # CSVs written before them still load.
 OPTIONAL_FLOATS = ("scan_conflict", "scan_support")
 OPTIONAL_INTS = ("recovered", "kidnap_cleared", "expanded")
+# Columns of runs with the landmark plugin (--landmarks).
+LANDMARK_FLOATS = ("heading_offset",)
+LANDMARK_INTS = ("lines", "points", "heading_hint")
 # A truth step longer than this between two scans is a teleport (the robot
 # drives at most ~1 m/s, scans come at 12.5 Hz).
 TELEPORT_STEP = 0.5  # m
@@ -46,10 +51,10 @@ def load_run(path):
                         row[key] = float(raw[key])
                     for key in INTS:
                         row[key] = int(raw[key])
-                    for key in OPTIONAL_FLOATS:
+                    for key in OPTIONAL_FLOATS + LANDMARK_FLOATS:
                         if raw.get(key) not in (None, ""):
                             row[key] = float(raw[key])
-                    for key in OPTIONAL_INTS:
+                    for key in OPTIONAL_INTS + LANDMARK_INTS:
                         if raw.get(key) not in (None, ""):
                             row[key] = int(raw[key])
                 except (TypeError, ValueError) as error:
@@ -81,6 +86,7 @@ def first(rows, predicate, after=-math.inf):
 
 
 def percentile(values, q):
+    """Linear-interpolated percentile (q in [0, 100]) of the values that are not NaN."""
     values = sorted(v for v in values if not math.isnan(v))
     if not values:
         return float("nan")

@@ -5,8 +5,8 @@ import os
 import subprocess
 import time
 
-ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-PROGRAM = "tag_amcl_sim_run"
+from tag_amcl_tools.paths import ROOT
+
 MAX_JOBS = 2  # the machine's cores, shared: never more
 
 # The compared configurations. Particle ranges as the paper's Fig. 15 (500 to
@@ -25,22 +25,6 @@ METHODS = {
     "tracking": {"method": "tracking", "label": "tracking (true start, LiDAR only)",
                  "set": {"min_particles": 500, "max_particles": 2000}},
 }
-
-
-def find_program(bin_dir=None):
-    """bin_dir, else $TAG_AMCL_WS's devel, else the repository's build/.ws."""
-    candidates = []
-    if bin_dir:
-        candidates.append(bin_dir)
-    if os.environ.get("TAG_AMCL_WS"):
-        candidates.append(os.path.join(os.environ["TAG_AMCL_WS"], "devel", "lib", "tag_amcl"))
-    candidates.append(os.path.join(ROOT, "build", ".ws", "devel", "lib", "tag_amcl"))
-    for d in candidates:
-        path = os.path.join(d, PROGRAM)
-        if os.access(path, os.X_OK):
-            return path
-    raise SystemExit("%s not found in %s: build it (scripts/build.sh %s) or pass --bin-dir"
-                     % (PROGRAM, ", ".join(candidates), PROGRAM))
 
 
 def single_thread_tag_params(out_dir):

@@ -1,19 +1,13 @@
-#!/usr/bin/env python3
 """A tag map (config/tags/*.yaml, loader tags/tag_map.h) derived from a
 scenario's stations, the way the simulator places the tags (src/sim/world.cpp):
 face centre = center + normal * depth / 2, ids[0] at -spacing / 2 and ids[1]
-at +spacing / 2 along right = (-sin, cos) of the front yaw, at center_height.
-
-Usage: tools/experiments/tagmap.py scenarios/trap.yaml > config/tags/trap.yaml
+at +spacing / 2 along right = (-sin, cos) of the front yaw, at center_height
+(tools/make_tag_map.py writes one).
 """
 
 import math
-import os
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-from experiments import scenario as scn  # noqa: E402
+from tag_amcl_tools import scenario as scn
 
 
 def num(v):
@@ -45,22 +39,3 @@ def tag_map_yaml(scenario, header):
         lines.append('  - {id: %d, family: %s, size: %s, x: %s, y: %s, z: %s, yaw: "%sdeg", station: %s}'
                      % (tag_id, family, num(size), num(x), num(y), num(z), num(yaw_deg), station))
     return "\n".join(lines) + "\n"
-
-
-def main():
-    if len(sys.argv) != 2:
-        sys.stderr.write(__doc__)
-        return 2
-    scenario = scn.load(sys.argv[1])
-    name = scenario["name"]
-    header = ["Tag map of the %s world (scenarios/%s.yaml): the dual tag on the front" % (name, name),
-              "face of each station, ids[0] on the left and ids[1] on the right as seen facing",
-              "the machine. Derived from the station footprints there by",
-              "tools/experiments/tagmap.py (face centre = center + normal * depth / 2, tags at",
-              "-/+ spacing / 2 along the face; src/sim/world.cpp). Keys: config/tags/factory.yaml."]
-    sys.stdout.write(tag_map_yaml(scenario, header))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

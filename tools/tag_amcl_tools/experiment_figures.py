@@ -1,25 +1,20 @@
-"""The experiments' figures (matplotlib, Agg)."""
+"""The figures of tools/run_experiments.py (matplotlib, Agg): paper Fig. 13-17, kidnaps, scan fit."""
 
 import math
 import os
 
 import matplotlib
+import numpy as np
+import yaml
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import yaml  # noqa: E402
+from tag_amcl_tools.plots import pyplot, save_figure
+
+plt = pyplot()
 
 COLORS = {"classic": "tab:red", "classic_prob": "tab:orange", "proposed": "tab:blue", "tracking": "tab:green"}
 STATE_COLORS = {"UNINITIALIZED": "0.85", "GLOBAL": "tab:purple", "CONVERGING": "tab:olive",
                 "TRACKING": "tab:green", "KIDNAPPED": "tab:red"}
 DPI = 90
-
-
-def _save(fig, path):
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
 
 
 def _positive(v, floor=1e-6):
@@ -39,7 +34,7 @@ def variance_at_points(path, title, by_method, labels):
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=8)
     fig.suptitle(title)
-    _save(fig, path)
+    save_figure(fig, path, dpi=DPI)
 
 
 def particles_at_points(path, title, by_method, labels):
@@ -60,7 +55,7 @@ def particles_at_points(path, title, by_method, labels):
     ax.grid(True, axis="y", alpha=0.3)
     ax.legend(fontsize=8, loc="upper center", ncol=len(methods))
     ax.set_title(title)
-    _save(fig, path)
+    save_figure(fig, path, dpi=DPI)
 
 
 def error_along_path(path, title, runs, labels, points):
@@ -86,7 +81,7 @@ def error_along_path(path, title, runs, labels, points):
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
     fig.suptitle(title, y=0.995)
-    _save(fig, path)
+    save_figure(fig, path, dpi=DPI)
 
 
 def _map(map_yaml):
@@ -145,7 +140,7 @@ def paths_on_map(path, title, map_yaml, runs, labels, points=(), tags=()):
     ax.set_ylabel("y (m)")
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, markerscale=4)
     ax.set_title(title)
-    _save(fig, path)
+    save_figure(fig, path, dpi=DPI)
 
 
 def final_errors(path, title, outcomes, labels):
@@ -168,7 +163,7 @@ def final_errors(path, title, outcomes, labels):
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, loc="center right")
     ax.set_title(title)
-    _save(fig, path)
+    save_figure(fig, path, dpi=DPI)
 
 
 def kidnap_timeline(path, title, run, kidnap_times):
@@ -194,7 +189,7 @@ def kidnap_timeline(path, title, run, kidnap_times):
     axs.set_yticks([])
     axs.set_xlabel("t (s)")
     ax.set_title(title)
-    _save(fig, path)
+    save_figure(fig, path, dpi=DPI)
 
 
 def scan_fit_distribution(path, title, nominal_fits, kidnapped_fits, threshold, suggested=None):
@@ -216,4 +211,4 @@ def scan_fit_distribution(path, title, nominal_fits, kidnapped_fits, threshold, 
     ax.set_ylabel("density")
     ax.legend(fontsize=8, loc="upper left")
     ax.set_title(title)
-    _save(fig, path)
+    save_figure(fig, path, dpi=DPI)
