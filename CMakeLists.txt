@@ -103,10 +103,11 @@ target_include_directories(tag_amcl_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(tag_amcl_ros tag_amcl_landmark_ros tag_amcl_sim ${catkin_LIBRARIES})
 add_dependencies(tag_amcl_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
-# Every src/nodes/<program>_main.cpp is one program.
-file(GLOB NODE_MAINS CONFIGURE_DEPENDS src/nodes/*_main.cpp)
+# Every src/nodes/<program>_main.cpp (the nodes' mains) and every
+# src/apps/<program>_main.cpp (the experiment and tool programs) is one program.
+file(GLOB PROGRAM_MAINS CONFIGURE_DEPENDS src/nodes/*_main.cpp src/apps/*_main.cpp)
 set(PROGRAMS "")
-foreach(main_source ${NODE_MAINS})
+foreach(main_source ${PROGRAM_MAINS})
   get_filename_component(main_name ${main_source} NAME_WE)
   string(REGEX REPLACE "_main$" "" program ${main_name})
   add_executable(${program} ${main_source})

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The first paper's Fig. 19 experiment (§4.4) on rendered images.
 
-Runs tag_amcl_tag_accuracy (src/nodes/tag_amcl_tag_accuracy_main.cpp) on the
+Runs tag_amcl_tag_accuracy (src/apps/tag_amcl_tag_accuracy_main.cpp) on the
 distance_sweep scenario: at each distance (camera 1..5 m from the wall
 carrying two tags), N repetitions, each a newly rendered C920 image (new pixel
 noise, the robot placed again with a small jitter) through the real AprilTag

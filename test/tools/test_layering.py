@@ -4,7 +4,8 @@ Each folder may include only from the folders its library depends on: the
 localization library (common, map, filter) nothing else; perception
 (camera, tags, features) nothing of the simulator or ROS; the simulator
 (sim, experiments) nothing of ROS; the filter node's ROS shell only the
-localization library and itself.
+localization library and itself; the node mains (src/nodes) only ROS shells,
+and no library the programs' folders (src/nodes, src/apps).
 """
 import os
 import re
@@ -78,6 +79,35 @@ def test_the_filter_nodes_ros_shell_includes_only_itself_and_the_localization():
             found += ["%s includes tag_amcl/%s/%s.h" % (path.relative_to(REPO), f, n) for f, n in includes(path)
                       if not (f in LOCALIZATION or (f == "ros" and n in LOCALIZER_ROS_HEADERS))]
     assert found == []
+
+
+# The programs (CMakeLists.txt builds every src/{nodes,apps}/*_main.cpp): a
+# node's main is a few lines over its ROS shell and includes only ROS
+# shells; the experiment and tool programs (src/apps) may use everything.
+PROGRAM_FOLDERS = ("nodes", "apps")
+
+
+def test_the_program_folders_hold_only_mains():
+    found = []
+    for folder in PROGRAM_FOLDERS:
+        found += [str(path.relative_to(REPO)) for path in sorted((REPO / "src" / folder).iterdir())
+                  if not path.name.endswith("_main.cpp")]
+        if (REPO / "include" / "tag_amcl" / folder).exists():
+            found.append("include/tag_amcl/%s" % folder)
+    assert found == []
+
+
+def test_the_node_mains_include_only_ros_shells():
+    found = []
+    for path in sorted((REPO / "src" / "nodes").glob("*_main.cpp")):
+        found += ["%s includes tag_amcl/%s/%s.h" % (path.relative_to(REPO), f, n)
+                  for f, n in includes(path) if f != "ros"]
+    assert found == []
+
+
+def test_no_library_includes_a_program_folder():
+    folders = {path.name for path in (REPO / "src").iterdir() if path.is_dir()} - set(PROGRAM_FOLDERS)
+    assert violations(folders, folders) == []
 
 
 def test_the_shell_list_matches_cmake():

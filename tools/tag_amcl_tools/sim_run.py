@@ -3,7 +3,7 @@
 Columns: t, truth_x, truth_y, truth_yaw, has_estimate, x, y, yaw, state,
 particles, sigma_x, sigma_y, sigma_yaw, updated, seed, scan_fit, scan_conflict,
 scan_support, kidnap_declared, fell_back, recovered, kidnap_cleared, expanded, reason
-(src/nodes/tag_amcl_sim_run_main.cpp).
+(src/apps/tag_amcl_sim_run_main.cpp).
 """
 
 import csv
