@@ -12,10 +12,11 @@
 #include <xmlrpcpp/XmlRpcValue.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "tag_amcl/common/angles.h"
 
 namespace {
 
@@ -25,11 +26,8 @@ double Number(XmlRpc::XmlRpcValue& v, const std::string& where) {
     case XmlRpc::XmlRpcValue::TypeInt: return static_cast<int>(v);
     case XmlRpc::XmlRpcValue::TypeString: {
       const std::string s = static_cast<std::string>(v);
-      char* end = nullptr;
-      const double value = std::strtod(s.c_str(), &end);
-      const std::string unit(end);
-      if (end != s.c_str() && unit == "deg") return value * M_PI / 180.0;
-      if (end != s.c_str() && unit.empty()) return value;
+      double value = 0.0;
+      if (tag_amcl::ParseAngle(s, &value)) return value;
       throw std::runtime_error(where + ": '" + s + "' is not a number (rad) or '..deg'");
     }
     default: throw std::runtime_error(where + ": not a number");

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "tag_amcl/common/angles.h"
 #include "tag_amcl/map/map_loader.h"
 
 namespace tag_amcl {
@@ -56,22 +57,13 @@ class Reader {
     errors_->push_back((k.empty() ? (path_.empty() ? std::string("top level") : path_) : key(k)) + " " + what);
   }
 
+  // A finite number; with `angle` also "<degrees>deg" (common/angles.h).
   static bool ParseNumber(const YAML::Node& n, bool angle, double* out) {
     if (!n || !n.IsScalar()) return false;
-    std::string text = n.Scalar();
-    double scale = 1.0;
-    if (angle) {
-      const auto deg = text.find("deg");
-      if (deg != std::string::npos && deg + 3 == text.size()) {
-        text = text.substr(0, deg);
-        scale = M_PI / 180.0;
-      }
-    }
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    while (end && *end == ' ') ++end;
-    if (end == text.c_str() || (end && *end != '\0') || !std::isfinite(v)) return false;
-    *out = v * scale;
+    double v = 0.0;
+    // ParseAngle reads a plain number too; only an angle may say "deg".
+    if (!ParseAngle(n.Scalar(), &v) || (!angle && ParseDegrees(n.Scalar(), &v)) || !std::isfinite(v)) return false;
+    *out = v;
     return true;
   }
 

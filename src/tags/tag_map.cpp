@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "tag_amcl/common/angles.h"
 #include "tag_amcl/common/format_number.h"
 #include "tag_amcl/common/yaml_file.h"
 
@@ -57,18 +58,7 @@ bool ReadNumber(const YAML::Node& node, bool angle, double* value, std::string* 
     parsed = true;
   } catch (const YAML::Exception&) {
   }
-  if (!parsed && angle && text.size() > 3 && text.compare(text.size() - 3, 3, "deg") == 0) {
-    try {
-      size_t used = 0;
-      const std::string number = text.substr(0, text.size() - 3);
-      const double degrees = std::stod(number, &used);
-      if (used == number.size()) {
-        v = degrees * M_PI / 180.0;
-        parsed = true;
-      }
-    } catch (const std::exception&) {
-    }
-  }
+  if (!parsed && angle) parsed = ParseDegrees(text, &v);
   if (!parsed) {
     *why = "must be a number" + std::string(angle ? " (rad) or \"<degrees>deg\"" : "") +
            ", got '" + text + "'";

@@ -66,6 +66,52 @@ TEST(AngleDiff, AcrossThePiSeam) {
   EXPECT_DOUBLE_EQ(AngleDiff(M_PI / 2, -M_PI / 2), -M_PI);
 }
 
+// ParseAngle: the one "deg" reader of the scenario loader, the tag map and
+// tag_amcl_sensor_mounts.
+TEST(ParseAngle, ReadsRadiansAndDegrees) {
+  double a = 0.0;
+  ASSERT_TRUE(ParseAngle("1.5", &a));
+  EXPECT_EQ(a, 1.5);
+  ASSERT_TRUE(ParseAngle("90deg", &a));
+  EXPECT_EQ(a, 90.0 * M_PI / 180.0);
+  ASSERT_TRUE(ParseAngle("-90deg", &a));
+  EXPECT_EQ(a, -M_PI / 2);
+  ASSERT_TRUE(ParseAngle("-45.5deg", &a));
+  EXPECT_EQ(a, -45.5 * M_PI / 180.0);
+  ASSERT_TRUE(ParseAngle("1e2deg", &a));
+  EXPECT_EQ(a, 100.0 * M_PI / 180.0);
+  // Spaces around the number, as the scenario loader always took them.
+  ASSERT_TRUE(ParseAngle(" 180 deg", &a));
+  EXPECT_EQ(a, M_PI);
+  ASSERT_TRUE(ParseAngle("0.25 ", &a));
+  EXPECT_EQ(a, 0.25);
+}
+
+TEST(ParseAngle, RefusesWhatIsNotOneNumber) {
+  for (const char* bad : {"", " ", "deg", "north", "90 degrees", "90deg ", "90rad", "1.5x", "90degdeg", "deg90",
+                          "1,5"}) {
+    double a = 7.0;
+    EXPECT_FALSE(ParseAngle(bad, &a)) << bad;
+    EXPECT_EQ(a, 7.0) << bad;
+  }
+}
+
+TEST(ParseAngle, LeavesNonFiniteValuesToTheCaller) {
+  double a = 0.0;
+  ASSERT_TRUE(ParseAngle("inf", &a));
+  EXPECT_TRUE(std::isinf(a));
+  ASSERT_TRUE(ParseAngle("nandeg", &a));
+  EXPECT_TRUE(std::isnan(a));
+}
+
+TEST(ParseDegrees, NeedsTheSuffix) {
+  double a = 0.0;
+  EXPECT_FALSE(ParseDegrees("1.5", &a));
+  EXPECT_FALSE(ParseDegrees("north", &a));
+  ASSERT_TRUE(ParseDegrees("36deg", &a));
+  EXPECT_EQ(a, 36.0 * M_PI / 180.0);
+}
+
 }  // namespace
 }  // namespace tag_amcl
 
