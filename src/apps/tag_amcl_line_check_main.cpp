@@ -39,12 +39,14 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tag_amcl/common/command_line.h"
 #include "tag_amcl/common/yaml_file.h"
 #include "tag_amcl/features/feature_map_builder.h"
 #include "tag_amcl/features/hough_line_extractor.h"
@@ -307,27 +309,15 @@ int main(int argc, char** argv) {
   std::vector<std::string> cases;
   double max_range = 10.0;
   std::string csv_path;
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::cerr << "tag_amcl_line_check: " << arg << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++k];
-    };
-    if (arg == "--case") cases.push_back(next());
-    else if (arg == "--max-range") max_range = std::atof(next().c_str());
-    else if (arg == "--csv") csv_path = next();
-    else if (arg == "-h" || arg == "--help") {
-      Usage();
-      return 0;
-    } else {
-      std::cerr << "tag_amcl_line_check: unknown option " << arg << "\n";
-      Usage();
-      return 2;
-    }
-  }
+  auto option = [&](tag_amcl::CommandLine& args) {
+    if (args.is("--case")) cases.push_back(args.value());
+    else if (args.is("--max-range")) max_range = std::atof(args.value().c_str());
+    else if (args.is("--csv")) csv_path = args.value();
+    else return false;
+    return true;
+  };
+  const std::optional<int> status = tag_amcl::ReadCommandLine(argc, argv, "tag_amcl_line_check", Usage, option);
+  if (status) return *status;
   if (cases.empty() || !(max_range > 0.0)) {
     Usage();
     return 2;

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -162,55 +163,36 @@ class LoggedLandmarks : public tag_amcl::ParticleReweighter {
 int main(int argc, char** argv) {
   tag_amcl::BagRunOptions options;
   std::string params_path, map_path, output_path, record_path, updates_path;
-  std::vector<std::string> overrides, landmark_overrides;
+  tag_amcl::SettingList overrides("landmarks");
   std::string landmarks_source, landmark_log_path, landmark_residuals_path;
   bool observe_only = false;
   bool has_pose = false;
   double pose[3] = {0, 0, 0};
-  try {
-    for (int k = 1; k < argc; ++k) {
-      const std::string arg = argv[k];
-      auto next = [&](const char* name) -> std::string {
-        if (k + 1 >= argc) {
-          std::cerr << "tag_amcl_offline: " << name << " needs a value\n";
-          std::exit(2);
-        }
-        return argv[++k];
-      };
-      if (arg == "--bag") options.bag_path = next("--bag");
-      else if (arg == "--params") params_path = next("--params");
-      else if (arg == "--map") map_path = next("--map");
-      else if (arg == "--output") output_path = next("--output");
-      else if (arg == "--scan-topic") options.scan_topic = next("--scan-topic");
-      else if (arg == "--start") options.start_offset = tag_amcl::ParseNonNegativeArgument("--start", next("--start"));
-      else if (arg == "--duration") options.duration = tag_amcl::ParsePositiveArgument("--duration", next("--duration"));
-      else if (arg == "--set") {
-        const std::string kv = next("--set");
-        if (kv.rfind("landmarks.", 0) == 0) landmark_overrides.push_back(kv.substr(10));
-        else overrides.push_back(kv);
-      }
-      else if (arg == "--landmarks") landmarks_source = next("--landmarks");
-      else if (arg == "--landmark-log") landmark_log_path = next("--landmark-log");
-      else if (arg == "--landmark-residuals") landmark_residuals_path = next("--landmark-residuals");
-      else if (arg == "--landmark-observe-only") observe_only = true;
-      else if (arg == "--record-feature-map") record_path = next("--record-feature-map");
-      else if (arg == "--updates") updates_path = next("--updates");
-      else if (arg == "--initial-pose") {
-        for (double& v : pose) v = tag_amcl::ParseNumberArgument("--initial-pose", next("--initial-pose"));
-        has_pose = true;
-      } else if (arg == "-h" || arg == "--help") {
-        Usage();
-        return 0;
-      } else {
-        std::cerr << "tag_amcl_offline: unknown option " << arg << "\n";
-        Usage();
-        return 2;
-      }
+  auto option = [&](tag_amcl::CommandLine& args) {
+    if (args.is("--bag")) options.bag_path = args.value();
+    else if (args.is("--params")) params_path = args.value();
+    else if (args.is("--map")) map_path = args.value();
+    else if (args.is("--output")) output_path = args.value();
+    else if (args.is("--scan-topic")) options.scan_topic = args.value();
+    else if (args.is("--start")) options.start_offset = args.nonNegative();
+    else if (args.is("--duration")) options.duration = args.positive();
+    else if (args.is("--set")) overrides.add(args.value());
+    else if (args.is("--landmarks")) landmarks_source = args.value();
+    else if (args.is("--landmark-log")) landmark_log_path = args.value();
+    else if (args.is("--landmark-residuals")) landmark_residuals_path = args.value();
+    else if (args.is("--landmark-observe-only")) observe_only = true;
+    else if (args.is("--record-feature-map")) record_path = args.value();
+    else if (args.is("--updates")) updates_path = args.value();
+    else if (args.is("--initial-pose")) {
+      for (double& v : pose) v = args.number();
+      has_pose = true;
+    } else {
+      return false;
     }
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "tag_amcl_offline: " << e.what() << "\n";
-    return 2;
-  }
+    return true;
+  };
+  const std::optional<int> status = tag_amcl::ReadCommandLine(argc, argv, "tag_amcl_offline", Usage, option);
+  if (status) return *status;
   if (options.bag_path.empty() || params_path.empty()) {
     Usage();
     return 2;
@@ -223,11 +205,7 @@ int main(int argc, char** argv) {
                                " holds no parameter (empty or only comments); give the node's parameters, "
                                "e.g. the robot's amcl file");
     }
-    for (const std::string& kv : overrides) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos) throw std::runtime_error("--set expects key=value, got '" + kv + "'");
-      reader.set(kv.substr(0, eq), kv.substr(eq + 1), "--set " + kv);
-    }
+    for (const tag_amcl::Setting& s : overrides.settings()) reader.set(s.key, s.value, "--set " + s.text);
     if (has_pose) {
       reader.set("initial_pose_x", std::to_string(pose[0]), "--initial-pose");
       reader.set("initial_pose_y", std::to_string(pose[1]), "--initial-pose");
@@ -255,18 +233,15 @@ int main(int argc, char** argv) {
     std::shared_ptr<LoggedLandmarks> landmarks;
     std::FILE* landmark_log = nullptr;
     std::FILE* landmark_residuals = nullptr;
-    if (landmarks_source.empty() && !(landmark_overrides.empty() && landmark_log_path.empty() && !observe_only)) {
+    if (landmarks_source.empty() &&
+        !(overrides.scopedTexts().empty() && landmark_log_path.empty() && !observe_only)) {
       throw std::runtime_error("--set landmarks.*, --landmark-log and --landmark-observe-only need --landmarks");
     }
     if (!landmarks_source.empty()) {
       tag_amcl::YamlParamReader landmark_reader(WriteLandmarkKeys(
           landmarks_source,
           (output_path.empty() ? std::string("/tmp/tag_amcl_offline") : output_path) + ".landmarks.yaml"));
-      for (const std::string& kv : landmark_overrides) {
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos) throw std::runtime_error("--set expects landmarks.key=value, got '" + kv + "'");
-        landmark_reader.set(kv.substr(0, eq), kv.substr(eq + 1));
-      }
+      for (const tag_amcl::Setting& s : overrides.scoped()) landmark_reader.set(s.key, s.value);
       landmark_reader.set("use_omnicam", "false");  // a bag of these logs has no omnicamera
       std::vector<std::string> landmark_errors;
       const tag_amcl::LandmarkPluginParams lp = tag_amcl::LoadLandmarkPluginParams(&landmark_reader, &landmark_errors);

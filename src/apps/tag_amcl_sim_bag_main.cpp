@@ -3,11 +3,10 @@
 // byte-identical bag.
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -30,14 +29,6 @@ void Usage() {
 }
 
 
-std::vector<double> ParseTimes(const std::string& text) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(std::atof(item.c_str()));
-  return out;
-}
-
 void WritePreview(const cv::Mat& image, double scale, const std::string& path) {
   cv::Mat out = image;
   if (scale != 1.0) cv::resize(image, out, cv::Size(), scale, scale, cv::INTER_AREA);
@@ -52,42 +43,25 @@ int main(int argc, char** argv) {
   bool has_seed = false, no_camera = false, no_omnicam = false;
   unsigned long long seed = 0;
   double duration = -1.0, camera_rate = -1.0, preview_scale = 0.5;
-  try {
-    for (int k = 1; k < argc; ++k) {
-      const std::string arg = argv[k];
-      auto next = [&](const char* name) -> std::string {
-        if (k + 1 >= argc) {
-          std::cerr << "tag_amcl_sim_bag: " << name << " needs a value\n";
-          std::exit(2);
-        }
-        return argv[++k];
-      };
-      if (arg == "--scenario") scenario_path = next("--scenario");
-      else if (arg == "--output") output = next("--output");
-      else if (arg == "--seed") {
-        seed = tag_amcl::ParseCountArgument("--seed", next("--seed"));
-        has_seed = true;
-      } else if (arg == "--duration") duration = tag_amcl::ParsePositiveArgument("--duration", next("--duration"));
-      else if (arg == "--no-camera") no_camera = true;
-      else if (arg == "--no-omnicam") no_omnicam = true;
-      else if (arg == "--camera-rate") camera_rate = tag_amcl::ParsePositiveArgument("--camera-rate", next("--camera-rate"));
-      else if (arg == "--compression") compression = next("--compression");
-      else if (arg == "--preview") preview_dir = next("--preview");
-      else if (arg == "--preview-times") preview_times = next("--preview-times");
-      else if (arg == "--preview-scale") preview_scale = tag_amcl::ParsePositiveArgument("--preview-scale", next("--preview-scale"));
-      else if (arg == "-h" || arg == "--help") {
-        Usage();
-        return 0;
-      } else {
-        std::cerr << "tag_amcl_sim_bag: unknown option " << arg << "\n";
-        Usage();
-        return 2;
-      }
-    }
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "tag_amcl_sim_bag: " << e.what() << "\n";
-    return 2;
-  }
+  auto option = [&](tag_amcl::CommandLine& args) {
+    if (args.is("--scenario")) scenario_path = args.value();
+    else if (args.is("--output")) output = args.value();
+    else if (args.is("--seed")) {
+      seed = args.count();
+      has_seed = true;
+    } else if (args.is("--duration")) duration = args.positive();
+    else if (args.is("--no-camera")) no_camera = true;
+    else if (args.is("--no-omnicam")) no_omnicam = true;
+    else if (args.is("--camera-rate")) camera_rate = args.positive();
+    else if (args.is("--compression")) compression = args.value();
+    else if (args.is("--preview")) preview_dir = args.value();
+    else if (args.is("--preview-times")) preview_times = args.value();
+    else if (args.is("--preview-scale")) preview_scale = args.positive();
+    else return false;
+    return true;
+  };
+  const std::optional<int> status = tag_amcl::ReadCommandLine(argc, argv, "tag_amcl_sim_bag", Usage, option);
+  if (status) return *status;
   if (scenario_path.empty() || (output.empty() && preview_dir.empty())) {
     Usage();
     return 2;
@@ -104,7 +78,7 @@ int main(int argc, char** argv) {
 
     if (!preview_dir.empty()) {
       tag_amcl::Rng rng(tag_amcl::Simulator::StreamSeed(scenario.seed, 99));
-      for (double t : ParseTimes(preview_times.empty() ? "0" : preview_times)) {
+      for (double t : tag_amcl::ParseLooseNumberList(preview_times.empty() ? "0" : preview_times)) {
         const tag_amcl::Pose2 pose = simulator.motion().truthAt(t);
         char suffix[64];
         std::snprintf(suffix, sizeof(suffix), "_t%05.1f.png", t);

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unistd.h>
@@ -101,51 +102,31 @@ std::string Csv(const std::string& text) {
 int main(int argc, char** argv) {
   std::string scenario_path, params_path, tag_params_path, tag_map_path, output_path, method = "proposed";
   std::string landmarks_source, save_feature_map, record_feature_map;
-  std::vector<std::string> overrides, landmark_overrides;
+  tag_amcl::SettingList overrides("landmarks");
   long long seed = -1, filter_seed = -1;
   double duration = -1.0, camera_rate = -1.0;
   bool camera_timing = false;
-  try {
-    for (int k = 1; k < argc; ++k) {
-      const std::string arg = argv[k];
-      auto next = [&](const char* name) -> std::string {
-        if (k + 1 >= argc) {
-          std::cerr << "tag_amcl_sim_run: " << name << " needs a value\n";
-          std::exit(2);
-        }
-        return argv[++k];
-      };
-      if (arg == "--scenario") scenario_path = next("--scenario");
-      else if (arg == "--params") params_path = next("--params");
-      else if (arg == "--tag-params") tag_params_path = next("--tag-params");
-      else if (arg == "--tag-map") tag_map_path = next("--tag-map");
-      else if (arg == "--output") output_path = next("--output");
-      else if (arg == "--method") method = next("--method");
-      else if (arg == "--seed") seed = static_cast<long long>(tag_amcl::ParseCountArgument("--seed", next("--seed")));
-      else if (arg == "--filter-seed") filter_seed = static_cast<long long>(tag_amcl::ParseCountArgument("--filter-seed", next("--filter-seed")));
-      else if (arg == "--duration") duration = tag_amcl::ParsePositiveArgument("--duration", next("--duration"));
-      else if (arg == "--camera-rate") camera_rate = tag_amcl::ParsePositiveArgument("--camera-rate", next("--camera-rate"));
-      else if (arg == "--set") {
-        const std::string kv = next("--set");
-        if (kv.rfind("landmarks.", 0) == 0) landmark_overrides.push_back(kv.substr(10));
-        else overrides.push_back(kv);
-      } else if (arg == "--landmarks") landmarks_source = next("--landmarks");
-      else if (arg == "--save-feature-map") save_feature_map = next("--save-feature-map");
-      else if (arg == "--record-feature-map") record_feature_map = next("--record-feature-map");
-      else if (arg == "--camera-timing") camera_timing = true;
-      else if (arg == "-h" || arg == "--help") {
-        Usage();
-        return 0;
-      } else {
-        std::cerr << "tag_amcl_sim_run: unknown option " << arg << "\n";
-        Usage();
-        return 2;
-      }
-    }
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "tag_amcl_sim_run: " << e.what() << "\n";
-    return 2;
-  }
+  auto option = [&](tag_amcl::CommandLine& args) {
+    if (args.is("--scenario")) scenario_path = args.value();
+    else if (args.is("--params")) params_path = args.value();
+    else if (args.is("--tag-params")) tag_params_path = args.value();
+    else if (args.is("--tag-map")) tag_map_path = args.value();
+    else if (args.is("--output")) output_path = args.value();
+    else if (args.is("--method")) method = args.value();
+    else if (args.is("--seed")) seed = static_cast<long long>(args.count());
+    else if (args.is("--filter-seed")) filter_seed = static_cast<long long>(args.count());
+    else if (args.is("--duration")) duration = args.positive();
+    else if (args.is("--camera-rate")) camera_rate = args.positive();
+    else if (args.is("--set")) overrides.add(args.value());
+    else if (args.is("--landmarks")) landmarks_source = args.value();
+    else if (args.is("--save-feature-map")) save_feature_map = args.value();
+    else if (args.is("--record-feature-map")) record_feature_map = args.value();
+    else if (args.is("--camera-timing")) camera_timing = true;
+    else return false;
+    return true;
+  };
+  const std::optional<int> status = tag_amcl::ReadCommandLine(argc, argv, "tag_amcl_sim_run", Usage, option);
+  if (status) return *status;
   if (scenario_path.empty() || params_path.empty() ||
       (method != "proposed" && method != "classic" && method != "tracking")) {
     Usage();
@@ -160,11 +141,7 @@ int main(int argc, char** argv) {
     if (landmarks_source.empty()) scenario.omnicam.enabled = false;  // not needed: not rendered
 
     tag_amcl::YamlParamReader reader(params_path);
-    for (const std::string& kv : overrides) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos) throw std::runtime_error("--set expects key=value, got '" + kv + "'");
-      reader.set(kv.substr(0, eq), kv.substr(eq + 1));
-    }
+    for (const tag_amcl::Setting& s : overrides.settings()) reader.set(s.key, s.value);
     std::vector<std::string> errors;
     tag_amcl::LocalizerNodeParams node = tag_amcl::LoadLocalizerNodeParams(&reader, &errors);
     if (filter_seed >= 0) node.localizer.random_seed = static_cast<uint64_t>(filter_seed);
@@ -186,8 +163,8 @@ int main(int argc, char** argv) {
       if (tag_map_path.empty()) errors.push_back("proposed needs --tag-map (or tag_map in --tag-params)");
       else tag_map = tag_amcl::LoadTagMap(tag_map_path);
     }
-    if (landmarks_source.empty() && !landmark_overrides.empty()) {
-      errors.push_back("--set landmarks." + landmark_overrides.front() + " needs --landmarks");
+    if (landmarks_source.empty() && !overrides.scopedTexts().empty()) {
+      errors.push_back("--set landmarks." + overrides.scopedTexts().front() + " needs --landmarks");
     }
     if (landmarks_source.empty() && !save_feature_map.empty()) errors.push_back("--save-feature-map needs --landmarks");
     if (landmarks_source.empty() && !record_feature_map.empty()) {
@@ -200,11 +177,7 @@ int main(int argc, char** argv) {
       tag_amcl::YamlParamReader landmark_reader(file);
       std::remove(file.c_str());
       rmdir(scratch);
-      for (const std::string& kv : landmark_overrides) {
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos) throw std::runtime_error("--set expects landmarks.key=value, got '" + kv + "'");
-        landmark_reader.set(kv.substr(0, eq), kv.substr(eq + 1));
-      }
+      for (const tag_amcl::Setting& s : overrides.scoped()) landmark_reader.set(s.key, s.value);
       std::vector<std::string> landmark_errors;
       const tag_amcl::LandmarkPluginParams lp = tag_amcl::LoadLandmarkPluginParams(&landmark_reader, &landmark_errors);
       for (const std::string& key : landmark_reader.unusedKeys()) {

@@ -19,10 +19,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "tag_amcl/common/angles.h"
+#include "tag_amcl/common/command_line.h"
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/map/map_loader.h"
@@ -150,47 +152,49 @@ struct Options {
 // Exits 0 on --help, 2 on a usage error, 1 on a bad value.
 Options ParseOptions(int argc, char** argv) {
   Options o;
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    auto next = [&](const char* name) -> std::string {
-      if (k + 1 >= argc) Fail(std::string(name) + " needs a value");
-      return argv[++k];
-    };
-    auto number = [&](const char* name) {
-      const std::vector<double> v = ParseList(next(name), name);
-      if (v.size() != 1) Fail(std::string(name) + " takes one number");
-      return v[0];
-    };
-    if (arg == "--scenario") o.scenario_path = next("--scenario");
-    else if (arg == "--output-dir") o.output_dir = next("--output-dir");
-    else if (arg == "--repetitions") o.repetitions = static_cast<int>(number("--repetitions"));
-    else if (arg == "--distances") o.distances = ParseList(next("--distances"), "--distances");
-    else if (arg == "--seed") {
-      o.seed = std::strtoull(next("--seed").c_str(), nullptr, 10);
-      o.has_seed = true;
-    } else if (arg == "--jitter-xy") o.jitter_xy = number("--jitter-xy");
-    else if (arg == "--jitter-yaw-deg") o.jitter_yaw = number("--jitter-yaw-deg") * M_PI / 180.0;
-    else if (arg == "--quad-decimate") o.quad_decimate = number("--quad-decimate");
-    else if (arg == "--no-refine-corners") o.refine_corners = false;
-    else if (arg == "--dual-pair") {
-      const std::vector<double> v = ParseList(next("--dual-pair"), "--dual-pair");
-      if (v.size() != 2) Fail("--dual-pair takes two tag ids, ID_A,ID_B");
-      o.dual_pair = {static_cast<int>(v[0]), static_cast<int>(v[1])};
-    } else if (arg == "--add-tag") {
-      const std::vector<double> v = ParseList(next("--add-tag"), "--add-tag");
-      if (v.size() != 5) Fail("--add-tag takes ID,X,Y,Z,YAW_DEG");
-      o.added_tags.push_back(v);
-    } else if (arg == "--tag-supersampling") o.tag_supersampling = static_cast<int>(number("--tag-supersampling"));
-    else if (arg == "--noise-sigma") o.noise_sigma = number("--noise-sigma");
-    else if (arg == "--save-images") o.save_images = true;
-    else if (arg == "-h" || arg == "--help") {
-      Usage();
-      std::exit(0);
-    } else {
-      std::cerr << "tag_amcl_tag_accuracy: unknown option " << arg << "\n";
-      Usage();
-      std::exit(2);
+  tag_amcl::CommandLine args(argc, argv);
+  // The value after the option as a list of numbers, or as one.
+  auto list = [&] { return ParseList(args.value(), args.option()); };
+  auto number = [&] {
+    const std::vector<double> v = list();
+    if (v.size() != 1) Fail(args.option() + " takes one number");
+    return v[0];
+  };
+  try {
+    while (args.next()) {
+      if (args.is("--scenario")) o.scenario_path = args.value();
+      else if (args.is("--output-dir")) o.output_dir = args.value();
+      else if (args.is("--repetitions")) o.repetitions = static_cast<int>(number());
+      else if (args.is("--distances")) o.distances = list();
+      else if (args.is("--seed")) {
+        o.seed = std::strtoull(args.value().c_str(), nullptr, 10);
+        o.has_seed = true;
+      } else if (args.is("--jitter-xy")) o.jitter_xy = number();
+      else if (args.is("--jitter-yaw-deg")) o.jitter_yaw = number() * M_PI / 180.0;
+      else if (args.is("--quad-decimate")) o.quad_decimate = number();
+      else if (args.is("--no-refine-corners")) o.refine_corners = false;
+      else if (args.is("--dual-pair")) {
+        const std::vector<double> v = list();
+        if (v.size() != 2) Fail("--dual-pair takes two tag ids, ID_A,ID_B");
+        o.dual_pair = {static_cast<int>(v[0]), static_cast<int>(v[1])};
+      } else if (args.is("--add-tag")) {
+        const std::vector<double> v = list();
+        if (v.size() != 5) Fail("--add-tag takes ID,X,Y,Z,YAW_DEG");
+        o.added_tags.push_back(v);
+      } else if (args.is("--tag-supersampling")) o.tag_supersampling = static_cast<int>(number());
+      else if (args.is("--noise-sigma")) o.noise_sigma = number();
+      else if (args.is("--save-images")) o.save_images = true;
+      else if (args.isHelp()) {
+        Usage();
+        std::exit(0);
+      } else {
+        std::cerr << "tag_amcl_tag_accuracy: unknown option " << args.option() << "\n";
+        Usage();
+        std::exit(2);
+      }
     }
+  } catch (const std::invalid_argument& e) {  // an option without its value
+    Fail(e.what());
   }
   if (o.scenario_path.empty() || o.output_dir.empty()) {
     Usage();

@@ -23,11 +23,13 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "tag_amcl/common/angles.h"
+#include "tag_amcl/common/command_line.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/map/map_loader.h"
 #include "tag_amcl/sim/camera_renderer.h"
@@ -53,14 +55,6 @@ void Usage() {
                "       tag_amcl_tag_noise_fit --rotation-series DIR --rotation-output POSES.csv\n"
                "Defaults: ranges 1..5 m in 0.5 m steps, incidences 0..60 deg in 10 deg steps,\n"
                "10 repetitions, seed 1, the detector's defaults (AprilTagDetectorParams), tag 0.16 m.\n";
-}
-
-std::vector<double> ParseList(const std::string& text) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(std::atof(item.c_str()));
-  return out;
 }
 
 // The rotation series' tag pose in every image (rectified: no distortion).
@@ -129,35 +123,24 @@ int main(int argc, char** argv) {
   double quad_decimate = tag_amcl::AprilTagDetectorParams().quad_decimate;
   double quad_sigma = tag_amcl::AprilTagDetectorParams().quad_sigma;
   double tag_size = 0.16;
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::cerr << "tag_amcl_tag_noise_fit: " << arg << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++k];
-    };
-    if (arg == "--scenario") scenario_path = next();
-    else if (arg == "--output") output = next();
-    else if (arg == "--ranges") ranges = ParseList(next());
-    else if (arg == "--incidences-deg") incidences_deg = ParseList(next());
-    else if (arg == "--repetitions") repetitions = std::atoi(next().c_str());
-    else if (arg == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
-    else if (arg == "--quad-decimate") quad_decimate = std::atof(next().c_str());
-    else if (arg == "--quad-sigma") quad_sigma = std::atof(next().c_str());
-    else if (arg == "--tag-size") tag_size = std::atof(next().c_str());
-    else if (arg == "--rotation-series") rotation_dir = next();
-    else if (arg == "--rotation-output") rotation_output = next();
-    else if (arg == "-h" || arg == "--help") {
-      Usage();
-      return 0;
-    } else {
-      std::cerr << "tag_amcl_tag_noise_fit: unknown argument " << arg << "\n";
-      Usage();
-      return 2;
-    }
-  }
+  auto option = [&](tag_amcl::CommandLine& args) {
+    if (args.is("--scenario")) scenario_path = args.value();
+    else if (args.is("--output")) output = args.value();
+    else if (args.is("--ranges")) ranges = tag_amcl::ParseLooseNumberList(args.value());
+    else if (args.is("--incidences-deg")) incidences_deg = tag_amcl::ParseLooseNumberList(args.value());
+    else if (args.is("--repetitions")) repetitions = std::atoi(args.value().c_str());
+    else if (args.is("--seed")) seed = std::strtoull(args.value().c_str(), nullptr, 10);
+    else if (args.is("--quad-decimate")) quad_decimate = std::atof(args.value().c_str());
+    else if (args.is("--quad-sigma")) quad_sigma = std::atof(args.value().c_str());
+    else if (args.is("--tag-size")) tag_size = std::atof(args.value().c_str());
+    else if (args.is("--rotation-series")) rotation_dir = args.value();
+    else if (args.is("--rotation-output")) rotation_output = args.value();
+    else return false;
+    return true;
+  };
+  const std::optional<int> status =
+      tag_amcl::ReadCommandLine(argc, argv, "tag_amcl_tag_noise_fit", Usage, option, "unknown argument");
+  if (status) return *status;
   const bool rotation_only = scenario_path.empty() && output.empty() && !rotation_dir.empty();
   if (rotation_only && !rotation_output.empty()) {
     try {
