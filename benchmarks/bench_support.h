@@ -58,15 +58,6 @@ Stats TimeIt(int reps, int warmup, Fn&& fn) {
   return Summarize(samples);
 }
 
-// "1,1.5,2" -> {1, 1.5, 2} (command-line lists).
-inline std::vector<double> ParseList(const std::string& text) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(std::atof(item.c_str()));
-  return out;
-}
-
 inline std::string Trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   const auto e = s.find_last_not_of(" \t\r\n");

@@ -41,6 +41,7 @@
 
 #include "bench_scene.h"
 #include "bench_support.h"
+#include "tag_amcl/common/command_line.h"
 #include "tag_amcl/common/pose2.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/filter/kld_sampling.h"
@@ -1004,42 +1005,39 @@ int main(int argc, char** argv) {
   std::set<std::string> sections;
   bool quick = false, generated = false;
   int reps = 0, cpu = -1;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
+  tag_amcl::CommandLine args(argc, argv);
+  try {
+    while (args.next()) {
+      if (args.is("--map")) map_arg = args.value();
+      else if (args.is("--generated-map")) generated = true;
+      else if (args.is("--quick")) quick = true;
+      else if (args.is("--profile")) profile_spec = args.value();
+      else if (args.is("--reps")) reps = std::atoi(args.value().c_str());
+      else if (args.is("--cpu")) cpu = std::atoi(args.value().c_str());
+      else if (args.is("--write-maps")) {
+        const std::string dir = args.value();
+        const bool ok = WriteMapImage(GenerateOfficeMap(40.0, 40.0, 0.05, 1), dir + "/office_40m.png") &&
+                        WriteMapImage(GenerateOfficeMap(100.0, 100.0, 0.05, 2), dir + "/office_100m.png");
+        std::printf("%s %s/office_40m.png and office_100m.png\n", ok ? "wrote" : "could not write", dir.c_str());
+        return ok ? 0 : 1;
+      } else if (args.is("--sections")) {
+        std::stringstream ss(args.value());
+        std::string item;
+        while (std::getline(ss, item, ',')) sections.insert(item);
+      } else if (args.isHelp()) {
+        std::printf("usage: filter_bench [--sections update,models,parts,memory,build]\n"
+                    "                    [--map MAP.yaml | --generated-map] [--quick] [--cpu K]\n"
+                    "       filter_bench --profile N:BEAMS[:MODEL] [--reps R]\n"
+                    "       filter_bench --write-maps DIR   (PNG of the generated maps)\n");
+        return 0;
+      } else {
+        std::fprintf(stderr, "unknown argument '%s' (try --help)\n", args.option().c_str());
+        return 2;
       }
-      return argv[++k];
-    };
-    if (a == "--map") map_arg = next();
-    else if (a == "--generated-map") generated = true;
-    else if (a == "--quick") quick = true;
-    else if (a == "--profile") profile_spec = next();
-    else if (a == "--reps") reps = std::atoi(next().c_str());
-    else if (a == "--cpu") cpu = std::atoi(next().c_str());
-    else if (a == "--write-maps") {
-      const std::string dir = next();
-      const bool ok = WriteMapImage(GenerateOfficeMap(40.0, 40.0, 0.05, 1), dir + "/office_40m.png") &&
-                      WriteMapImage(GenerateOfficeMap(100.0, 100.0, 0.05, 2), dir + "/office_100m.png");
-      std::printf("%s %s/office_40m.png and office_100m.png\n", ok ? "wrote" : "could not write", dir.c_str());
-      return ok ? 0 : 1;
     }
-    else if (a == "--sections") {
-      std::stringstream ss(next());
-      std::string item;
-      while (std::getline(ss, item, ',')) sections.insert(item);
-    } else if (a == "-h" || a == "--help") {
-      std::printf("usage: filter_bench [--sections update,models,parts,memory,build]\n"
-                  "                    [--map MAP.yaml | --generated-map] [--quick] [--cpu K]\n"
-                  "       filter_bench --profile N:BEAMS[:MODEL] [--reps R]\n"
-                  "       filter_bench --write-maps DIR   (PNG of the generated maps)\n");
-      return 0;
-    } else {
-      std::fprintf(stderr, "unknown argument '%s' (try --help)\n", a.c_str());
-      return 2;
-    }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
   }
   if (sections.empty()) sections = {"update", "models", "parts", "memory", "build"};
   if (cpu >= 0) {

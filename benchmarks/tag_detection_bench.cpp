@@ -35,6 +35,7 @@
 
 #include "bench_support.h"
 #include "tag_amcl/camera/camera_calibration.h"
+#include "tag_amcl/common/command_line.h"
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/map/map_loader.h"
 #include "tag_amcl/sim/camera_renderer.h"
@@ -150,29 +151,28 @@ int Main(int argc, char** argv) {
   int reps = 100;
   double range = 2.0;
   std::string profile, frames_dir;
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "tag_detection_bench: %s needs a value\n", arg.c_str());
-        std::exit(2);
+  CommandLine args(argc, argv);
+  try {
+    while (args.next()) {
+      if (args.is("--scenario")) scenario_path = args.value();
+      else if (args.is("--calibration-1080")) calibration_1080 = args.value();
+      else if (args.is("--reps")) reps = std::max(1, std::atoi(args.value().c_str()));
+      else if (args.is("--decimates")) decimates = ParseLooseNumberList(args.value());
+      else if (args.is("--threads")) threads = ParseLooseNumberList(args.value());
+      else if (args.is("--sigmas")) sigmas = ParseLooseNumberList(args.value());
+      else if (args.is("--refine")) refines = ParseLooseNumberList(args.value());
+      else if (args.is("--range")) range = std::atof(args.value().c_str());
+      else if (args.is("--profile")) profile = args.value();
+      else if (args.is("--write-frames")) frames_dir = args.value();
+      else {
+        std::fprintf(stderr, "tag_detection_bench: unknown argument %s (see the file's header)\n",
+                     args.option().c_str());
+        return 2;
       }
-      return argv[++k];
-    };
-    if (arg == "--scenario") scenario_path = next();
-    else if (arg == "--calibration-1080") calibration_1080 = next();
-    else if (arg == "--reps") reps = std::max(1, std::atoi(next().c_str()));
-    else if (arg == "--decimates") decimates = ParseList(next());
-    else if (arg == "--threads") threads = ParseList(next());
-    else if (arg == "--sigmas") sigmas = ParseList(next());
-    else if (arg == "--refine") refines = ParseList(next());
-    else if (arg == "--range") range = std::atof(next().c_str());
-    else if (arg == "--profile") profile = next();
-    else if (arg == "--write-frames") frames_dir = next();
-    else {
-      std::fprintf(stderr, "tag_detection_bench: unknown argument %s (see the file's header)\n", arg.c_str());
-      return 2;
     }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "tag_detection_bench: %s\n", e.what());
+    return 2;
   }
   const Scenario scenario = LoadScenario(scenario_path);
   const World world(scenario.world, LoadMapFromYaml(scenario.world.map_yaml));
@@ -191,7 +191,7 @@ int Main(int argc, char** argv) {
   }
 
   if (!profile.empty()) {
-    const std::vector<double> p = ParseList(profile);
+    const std::vector<double> p = ParseLooseNumberList(profile);
     const Frame& frame = p.size() > 2 && p[2] > 800 ? frames[1] : frames[0];
     const double sigma = p.size() > 3 ? p[3] : 0.0;
     std::fprintf(stderr, "profiling %s, quad_decimate %.2f, %d threads, quad_sigma %.2f: Ctrl-C to stop\n",
