@@ -2,11 +2,12 @@
 #   make demo   install dependencies, build (Release), run the demo
 #   make test   install dependencies, build, run every test; last line "N passed, N failed"
 # and, slower: make sanitize (ASan+UBSan build in build/.ws_asan, the gtests and
-# six rostests under it; scripts/sanitize.sh thread runs ThreadSanitizer).
+# six rostests under it; scripts/sanitize.sh thread runs ThreadSanitizer) and
+# make lint (clang-tidy and clang-format, scripts/lint.sh; not part of make test).
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench pcl-bench sanitize fuzz fuzz-replay catkin-tools colcon portability clean
+.PHONY: all deps build test demo bench pcl-bench sanitize lint fuzz fuzz-replay catkin-tools colcon portability clean
 
 all: build
 
@@ -41,6 +42,15 @@ pcl-bench: deps
 
 sanitize: deps
 	bash scripts/sanitize.sh address
+
+# clang-tidy (.clang-tidy) on every src/**/*.cpp and the headers it includes,
+# clang-format --dry-run (.clang-format) on scripts/lint_format_files.txt
+# (scripts/lint.sh says why a list). Installs clang-format / clang-tidy 14
+# (--lint, only here); compile_commands.json from its own workspace
+# build/.ws_lint. Minutes (every source is parsed): not part of `make test`.
+lint: deps
+	bash scripts/install_deps.sh --lint
+	bash scripts/lint.sh
 
 # libFuzzer harnesses (clang, ASan + UBSan, build/fuzz): FUZZ_SECONDS per harness.
 fuzz: deps

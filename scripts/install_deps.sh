@@ -9,19 +9,22 @@
 # the tools only (SYSTEM_PACKAGES); Debian's ROS packages are never installed
 # beside Noetic's. INSTALL_DEPS_DRY_RUN=1 prints the plan instead of running
 # it; TAG_AMCL_NOETIC_PREFIX names another Noetic prefix (tests).
-# Usage: scripts/install_deps.sh [--pcl]
+# Usage: scripts/install_deps.sh [--pcl] [--lint]
 #   --pcl (or INSTALL_DEPS_PCL=1) adds PCL_PACKAGES, for benchmarks/
 #   pcl_comparison_bench only (`make pcl-bench`); never installed otherwise.
+#   --lint (or INSTALL_DEPS_LINT=1) adds LINT_PACKAGES, for `make lint` only.
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 NOETIC="${TAG_AMCL_NOETIC_PREFIX:-/opt/ros/noetic}"
 DRY_RUN="${INSTALL_DEPS_DRY_RUN:-0}"
 WITH_PCL="${INSTALL_DEPS_PCL:-0}"
+WITH_LINT="${INSTALL_DEPS_LINT:-0}"
 for arg in "$@"; do
   case "$arg" in
     --pcl) WITH_PCL=1 ;;
-    *) echo "install_deps: unknown argument '$arg' (usage: install_deps.sh [--pcl])" >&2; exit 2 ;;
+    --lint) WITH_LINT=1 ;;
+    *) echo "install_deps: unknown argument '$arg' (usage: install_deps.sh [--pcl] [--lint])" >&2; exit 2 ;;
   esac
 done
 
@@ -73,6 +76,9 @@ FUZZ_PACKAGES=(clang libfuzzer-14-dev libclang-rt-14-dev)
 # brings about 230 more Debian packages (VTK, Qt OpenGL, all of Boost; 114 MB
 # download, 691 MB installed on Debian 12) into every install and CI run.
 PCL_PACKAGES=(libpcl-dev)
+# clang-format and clang-tidy 14 (Debian 12's), for scripts/lint.sh (`make lint`) only:
+# .clang-format and .clang-tidy are written for version 14.
+LINT_PACKAGES=(clang-format clang-tidy)
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -89,6 +95,7 @@ else
   NOETIC_MODE=0
 fi
 if [ "$WITH_PCL" = 1 ]; then PACKAGES+=("${PCL_PACKAGES[@]}"); fi
+if [ "$WITH_LINT" = 1 ]; then PACKAGES+=("${LINT_PACKAGES[@]}"); fi
 
 if [ "$DRY_RUN" = 1 ]; then echo "install_deps: packages: ${PACKAGES[*]}"; fi
 missing=()

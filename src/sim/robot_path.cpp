@@ -128,12 +128,4 @@ BodyTwist RobotPath::twistAt(double t) const {
   return {c * vx + sn * vy, -sn * vx + c * vy, s.dyaw / span};
 }
 
-std::vector<Waypoint> RobotPath::keyPoses() const {
-  std::vector<Waypoint> out;
-  if (segments_.empty()) return out;
-  out.push_back({segments_.front().t0, segments_.front().start});
-  for (const Segment& s : segments_) out.push_back({s.t1, s.end});
-  return out;
-}
-
 }  // namespace tag_amcl

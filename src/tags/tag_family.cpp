@@ -65,8 +65,6 @@ TagFamily::~TagFamily() {
 }
 
 int TagFamily::codeCount() const { return static_cast<int>(family_->ncodes); }
-int TagFamily::totalWidth() const { return family_->total_width; }
-int TagFamily::widthAtBorder() const { return family_->width_at_border; }
 
 TagPattern TagFamily::pattern(int id) const {
   if (id < 0 || id >= codeCount()) {

@@ -64,3 +64,17 @@ def test_pcl_only_when_asked(tmp_path):
         assert "libpcl-dev" in re.search(r"^install_deps: packages: (.*)$", result.stdout, re.MULTILINE).group(1).split()
     bad = subprocess.run(["bash", str(SCRIPT), "--bogus"], capture_output=True, text=True, env=env, timeout=60)
     assert bad.returncode == 2 and "unknown argument" in bad.stderr
+
+
+def test_lint_tools_only_when_asked(tmp_path):
+    # clang-format / clang-tidy are for `make lint` only: never in the default plan.
+    packages, _ = plan(tmp_path, noetic=False)
+    assert "clang-format" not in packages and "clang-tidy" not in packages
+    env = dict(os.environ, INSTALL_DEPS_DRY_RUN="1", TAG_AMCL_NOETIC_PREFIX=str(tmp_path / "none"))
+    for extra_env, args in (({}, ["--lint"]), ({"INSTALL_DEPS_LINT": "1"}, []), ({}, ["--pcl", "--lint"])):
+        result = subprocess.run(["bash", str(SCRIPT)] + args, capture_output=True, text=True,
+                                env=dict(env, **extra_env), timeout=60)
+        assert result.returncode == 0, result.stdout + result.stderr
+        planned = re.search(r"^install_deps: packages: (.*)$", result.stdout, re.MULTILINE).group(1).split()
+        assert "clang-format" in planned and "clang-tidy" in planned
+        assert ("libpcl-dev" in planned) == ("--pcl" in args)

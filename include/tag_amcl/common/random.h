@@ -53,8 +53,8 @@ class Rng {
   }
 
   // Standard normal draw by the ziggurat method: one 64-bit draw and a table
-  // compare in 98.8 % of calls (2.5x faster than the polar method, which
-  // mattered: the motion model draws 3 per particle per update). The layer
+  // compare in 98.8 % of calls (faster than the polar method, which matters:
+  // the motion model draws 3 per particle per update; benchmarks/README.md). The layer
   // index and the value come from different bits of the draw, avoiding the
   // correlation of the original 32-bit version.
   double gaussian() {

@@ -1,4 +1,8 @@
 #pragma once
+// The feature map: the known map's wall lines and landmark points (map
+// frame, metres) with a grid that lists, per cell, the features near it.
+// Immutable once built: safe to read from any number of threads.
+//
 // The dual representation of the second paper (Siemiątkowska §4): a grid
 // laid over the known map whose every cell holds the features falling in it
 // (the line equations of the walls crossing it and the landmark points

@@ -1,7 +1,10 @@
 #pragma once
 // Walls as line segments from a set of points (a laser scan, or the faces of
 // a map's occupied cells): the second paper's "Hough transform and
-// regression method" (Siemiątkowska §3, eq. 2).
+// regression method" (Siemiątkowska §3, eq. 2). The segments are oriented
+// (line_segment.h), in the points' frame, strongest first, each with the
+// covariance of its (alpha, c). Keeps scratch storage between calls: one
+// extractor per thread.
 //
 // 1. Every point votes in an (theta, rho) accumulator for the lines through
 //    it whose normal it faces (oriented lines, see line_segment.h: a point

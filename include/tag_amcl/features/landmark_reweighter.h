@@ -1,36 +1,20 @@
 #pragma once
 // The Siemiątkowska landmark measurement model as a ParticleReweighter
 // (filter/particle_reweighter.h): the core of the tag_amcl/LandmarkMeasurementModel
-// plugin (src/plugins/landmark_measurement_model.cpp) and of
-// `tag_amcl_sim_run --landmarks`. At every filter update it
-//   - extracts the features of the update's scan (laser lines:
-//     LandmarkExtractor) and meets them with the latest omnicamera frame's
-//     vertical-edge bearings (point_landmark.h), once per scan, shared by the
-//     two calls below. The bearings themselves (VerticalEdgeDetector) are
-//     found when the frame arrives (setOmniFrame / detectEdges), once per
-//     frame and outside the update: an update only reads them;
-//   - headingHint(): the walls' main directions cross-correlated with the
-//     map's around the filter's estimate (MainDirectionEstimator, the
-//     paper's Fig. 7-8) give the heading; the particles' yaw is then drawn
-//     around it with `heading_sigma` (§5: "the information about the main
-//     directions is taken into account during the propagation of the
-//     particles"). Offered only when the estimate is confident (the set's
-//     spread below heading_max_sigma_xy / _yaw): the correlation is taken
-//     around one position and one heading, which a spread-out set does not
-//     have; and only when the set's yaw spread after the motion is wider
-//     than heading_sigma (a hint never widens it: while the laser model
-//     holds the yaw to a few hundredths of a degree, the main directions,
-//     good to a few tenths, would only add noise);
-//   - reweight(): eq. 3 over lines and points (LandmarkWeighting).
+// plugin and of `tag_amcl_sim_run --landmarks`. reweight() multiplies eq. 3
+// over the scan's laser lines and point landmarks into the weights;
+// headingHint() offers the walls' main-direction heading (Fig. 7-8) only
+// while the set is concentrated, the gates below pass and the hint would
+// narrow the set's yaw spread, never widen it. Features are extracted once
+// per scan, shared by both calls; a frame's vertical edges are detected when
+// it arrives (setOmniFrame / detectEdges), never inside an update.
 //
-// Frames: a frame and a scan are not taken at the same time (the
-// omnicamera runs at its own rate). Given the odometry at the frame's stamp,
-// the bearings are moved to the scan's time before they meet the scan's
-// lines: the camera's position and the bearings' axes at the frame's time,
-// expressed in base_link at the scan's time. Without it (odometry unknown)
-// they are used as they are, which at 0.4 m/s and 50 ms puts points 2 cm
-// off along the motion. Frames further than max_frame_age from the scan
-// (either side) are not used: lines only.
+// Frames: features in base_link at the scan's time; a frame's bearings are
+// moved there by the odometry at its stamp (used as they are when it is
+// unknown); a frame further than max_frame_age from the scan is not used
+// (lines only). Not thread-safe: one caller at a time (in the node, its
+// one spinner thread).
+// docs/features.md says how each step works and why.
 
 #include <memory>
 #include <opencv2/core.hpp>
@@ -60,7 +44,8 @@ struct LandmarkReweighterParams {
   // Offered only while the set is this concentrated (the estimate is confident).
   double heading_max_sigma_xy = 0.5;                   // m, each of sigma_x, sigma_y
   double heading_max_sigma_yaw = 15.0 * M_PI / 180.0;  // rad
-  // Gates (issue 13: on real buildings an ungated hint made the robot lost).
+  // Gates (an ungated hint made the robot lost on real buildings:
+  // docs/features.md, "Real buildings").
   // Offered only when |measured heading - estimate's| <= heading_gate (a
   // larger offset is a disagreement with the laser, not a correction), the
   // correlation has no second peak above heading_max_second_peak of the best

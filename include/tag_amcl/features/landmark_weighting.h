@@ -53,7 +53,7 @@ struct LandmarkWeightingParams {
   // independent of the laser model the filter also applies).
   double line_weight = 1.0;
   double point_weight = 1.0;
-  // Lines where the laser model is weak (issue 13). The lines come from the
+  // Lines where the laser model is weak. The lines come from the
   // same beams the likelihood field scores: multiplying both as if
   // independent counts that evidence twice. Where the scan's lines all run
   // one way (a corridor: the smaller eigenvalue of sum length n n^T over the

@@ -1,6 +1,10 @@
 #pragma once
-// Heading from the walls' main directions (Siemiątkowska §4, Fig. 7-8): a
-// histogram of the orientations of the scan's lines, put into the map frame
+// Heading from the walls' main directions (Siemiątkowska §4, Fig. 7-8): the
+// offset (rad) to add to the estimate's yaw, valid only with enough wall
+// length and a clear correlation peak, searched within +-max_offset. The map
+// must outlive the estimator; estimate() keeps scratch storage (one per thread).
+//
+// A histogram of the orientations of the scan's lines, put into the map frame
 // with the current heading estimate, is cross-correlated with the histogram
 // of the map's lines around the estimated position; the shift of the
 // correlation's maximum is the error of the heading estimate. The filter can
@@ -52,7 +56,7 @@ struct HeadingCorrection {
   double offset = 0.0;      // rad: the heading is estimate.yaw + offset
   double confidence = 0.0;  // normalised cross-correlation at the peak, [0, 1]
   double scan_length = 0.0; // m of scan lines in the histogram
-  // Ambiguity of the peak (issue 13): the highest other local maximum of the
+  // Ambiguity of the peak: the highest other local maximum of the
   // correlation within the search window, at least 4 smoothing sigmas from
   // the best, as a fraction of the best (0: none). Near 1 the scan fits the
   // map as well turned by that other shift (clutter lines, walls not at

@@ -1,7 +1,11 @@
 #pragma once
 // Vertical edges of the world (corners, door frames, where paints meet) in an
-// omnicamera image, as azimuths in the robot frame: the second paper's radial
-// line detector (Siemiątkowska §3, Fig. 6): Sobel gradients, a threshold on
+// omnicamera image, as azimuths from the camera's position in base_link axes,
+// strongest first. An image of another size or type than the calibration's
+// is refused (std::invalid_argument). Keeps scratch storage between calls:
+// one detector per thread.
+//
+// The second paper's radial line detector (Siemiątkowska §3, Fig. 6): Sobel gradients, a threshold on
 // their magnitude, and a Hough transform restricted to the lines through the
 // image centre. A vertical world line is a radial image line (the mirror's
 // axis is vertical), and the lines through one fixed point have a single

@@ -1,8 +1,8 @@
 #pragma once
 // Estimates the camera's time offset (the correction to add to an image
 // stamp to get its exposure time; a USB camera stamped on arrival has a
-// negative one, minus its latency) from tag seeds while TRACKING (issue 12,
-// item 4).
+// negative one, minus its latency) from tag seeds while TRACKING
+// (docs/kidnap.md, camera timing).
 //
 // A seed measured at the exposure time t_e but paired with the odometry at
 // t_a = stamp + applied offset is turned by the yaw the robot turned in

@@ -2,8 +2,8 @@
 // Uniform random poses over the free cells of a map (global localization,
 // augmented-MCL recovery): a cell uniformly among the free ones, a point
 // uniformly inside it, a yaw uniformly in [-pi, pi). Free cells are indexed
-// as runs along the rows (8 bytes per run instead of 4 per free cell: 0.07
-// instead of 1.2 bytes per cell on the Intel map).
+// as runs along the rows (8 bytes per run instead of 4 per free cell).
+// sample() draws only from `rng`: the same seed gives the same poses.
 
 #include <cstdint>
 #include <vector>

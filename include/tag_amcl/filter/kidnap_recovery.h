@@ -1,5 +1,9 @@
 #pragma once
-// Recovery hypotheses while KIDNAPPED without a tag seed (docs/kidnap.md).
+// Recovery hypotheses while KIDNAPPED without a tag seed (docs/kidnap.md):
+// says when a second particle set has found a pose that explains the scans
+// clearly better than the tracked one. Never changes the tracked set's
+// random stream (see below). The map must outlive it.
+//
 // The tracked particle set is kept and goes on tracking; beside it a second,
 // fixed-size set searches: part drawn around the tracked pose (local
 // expansion, as emcl2's expansion resetting), the rest uniform over free

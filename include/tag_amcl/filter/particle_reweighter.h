@@ -28,7 +28,7 @@ struct ReweightContext {
 };
 
 // A measured heading offered to the motion sampling. It nudges, never
-// replaces (issue 13): the Localizer redraws the yaw of only a fraction of
+// replaces (docs/features.md, "Real buildings"): the Localizer redraws the yaw of only a fraction of
 // the particles (at most kMaxHeadingHintFraction) from N(yaw, sigma); the
 // others keep the motion model's yaw, and the laser model then weighs both
 // (a narrow proposal mixed with the motion model's).

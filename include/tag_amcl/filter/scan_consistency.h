@@ -34,7 +34,7 @@ struct ScanConsistency {
   double conflict() const { return informative() > 0 ? static_cast<double>(through) / informative() : 0.0; }
   // Fraction of the scored beams that are informative (1 - clutter share).
   double support() const { return scored() > 0 ? static_cast<double>(informative()) / scored() : 0.0; }
-  // Fraction of the scored beams that fit (the old scan-fit figure).
+  // Fraction of the scored beams that fit (KidnapMonitor's legacy scan-fit test).
   double fitFraction() const { return scored() > 0 ? static_cast<double>(fit) / scored() : 1.0; }
   // One number to rank two poses on the same scan: fit minus through, over
   // the scored beams (clutter lowers both poses alike).

@@ -59,7 +59,7 @@ struct TagSeedParams {
   // inconsistent seed counts as kidnap evidence.
   double seed_correction_distance = 0.5;  // m
   double seed_correction_yaw = 0.35;      // rad (20 deg)
-  // Camera timing (issue 12, item 4). The shells look odometry up at image
+  // Camera timing (docs/kidnap.md). The shells look odometry up at image
   // stamp + camera_time_offset (or its estimate); while TRACKING the
   // localizer estimates the offset from the seeds' yaw residuals against
   // the yaw rate and, with estimate_camera_time_offset, uses the estimate
@@ -72,9 +72,7 @@ struct TagSeedParams {
   double seed_stamp_sigma = 0.03;         // s: jitter, rolling shutter, what the offset leaves
   double camera_time_offset_sigma = 0.1;  // s: how wrong camera_time_offset may be until estimated
   // m per rad/s: a seed's position standard deviation grows by this times the
-  // yaw rate (a rolling shutter shears the tags while turning; in the
-  // simulator's C920 with a 30 ms readout the dual-tag position was off by
-  // up to ~5 cm at 1.5 rad/s).
+  // yaw rate (a rolling shutter shears the tags while turning: docs/kidnap.md).
   double seed_yaw_rate_sigma_xy = 0.04;
 };
 

@@ -1,8 +1,8 @@
 #pragma once
 // The pixels of a map image (map_server's `image:`), decoded without OpenCV's
-// imgcodecs: that module pulls ~120 shared libraries (GDAL among them) and
-// ~37 MB of resident memory into every program linking it, the filter node
-// included. PGM/PPM/PBM (P1-P6, up to 8 bits) are read here, PNG through
+// imgcodecs: that module pulls GDAL and about a hundred more shared
+// libraries into every program linking it, the filter node included
+// (docs/node_cost.md). PGM/PPM/PBM (P1-P6, up to 8 bits) are read here, PNG through
 // libpng. The result is what cv::imread(IMREAD_UNCHANGED) followed by
 // cvtColor(BGR[A]2GRAY) gave (the same gray weights; a maxval below 255
 // scales text PNM but not binary, as OpenCV does), so every map loads cell

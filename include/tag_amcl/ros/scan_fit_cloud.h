@@ -4,7 +4,7 @@
 // nearest obstacle of the map (the likelihood field's, clipped at
 // laser_likelihood_max_dist): what the kidnap monitor's scan fit measures.
 // Built with sensor_msgs' own iterators: PCL's pcl_conversions would pull
-// 238 Debian packages (VTK, all of Boost) into the node for this.
+// VTK and all of Boost into the node for this (benchmarks/README.md).
 
 #include <sensor_msgs/PointCloud2.h>
 

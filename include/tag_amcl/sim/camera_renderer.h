@@ -1,7 +1,9 @@
 #pragma once
 // Renders what the robot's C920 sees: the world through a pinhole camera with
 // plumb_bob distortion (PinholeCameraModel), AprilTags drawn from
-// libapriltag's own code tables, pixel noise, optional motion blur.
+// libapriltag's own code tables, pixel noise, optional motion blur. The same
+// poses and Rng state give the same image; the world must outlive the
+// renderer, which keeps per-frame scratch (one per thread).
 //
 // Walls and floor come from SceneRenderer. Each tag is then projected, and
 // only the pixels of its bounding box are visited: a pixel whose four

@@ -1,6 +1,7 @@
 #pragma once
-// Per-pixel image noise needs about a million normal draws per frame; a
-// polar-method Gaussian per pixel would cost more than the rendering.
+// A cheap, approximately normal draw for per-pixel image noise: about a
+// million draws per frame, where a polar-method Gaussian per pixel would
+// cost more than the rendering. Not for the filter (tails end at 3.46 sigma).
 
 #include <cstdint>
 

@@ -46,9 +46,6 @@ class RobotPath {
   BodyTwist twistAt(double t) const;
   double endTime() const { return segments_.empty() ? 0.0 : segments_.back().t1; }
 
-  // The path's poses at its waypoints / command boundaries (for plots).
-  std::vector<Waypoint> keyPoses() const;
-
  private:
   // Linear segments interpolate start -> end in the map frame; twist
   // segments hold a body twist from start.

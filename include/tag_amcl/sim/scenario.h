@@ -32,7 +32,7 @@ struct CameraSimParams {
   // camera_link in base_link: on a mast at the Robotino's front, level.
   Pose3 camera_in_base{0.10, 0.0, 0.45, 0.0, 0.0, 0.0};
   CameraRenderParams render;
-  // Timing of a USB camera (issue 12, item 4): a frame is exposed at its
+  // Timing of a USB camera: a frame is exposed at its
   // tick (the centre row; rolling shutter spreads the rows around it) and
   // stamped and published when it arrives, latency + jitter later (a
   // driver such as usb_cam stamps on arrival). All 0: an ideal camera.

@@ -1,5 +1,5 @@
 #pragma once
-// What the map does not hold (issue 12, item 3): people walking through the
+// What the map does not hold: people walking through the
 // hall and past the robot, boxes and pallets parked in it, and places where
 // the world has changed since the map was made (a machine moved, a door
 // open in the world but closed in the map). The laser sees all of it; the

@@ -1,6 +1,9 @@
 #pragma once
 // Renders the extruded world (walls, machines, boxes, floor, ceiling) for a
-// camera fixed on the robot, shared by the C920 and the omnicamera renderers.
+// camera fixed on the robot, shared by the C920 and the omnicamera renderers:
+// colour (0..255 floats) and depth (m) per pixel from base_link's pose in
+// the map. The world must outlive it; render() keeps per-frame scratch (one
+// renderer per thread).
 //
 // Why it is cheap: the robot moves in the plane, so every pixel's ray has a
 // fixed azimuth relative to base_link and a fixed slope (dz per metre

@@ -33,13 +33,10 @@ struct AprilTagDetectorParams {
   // Quads are searched on an image decimated by this factor (libapriltag's
   // quad_decimate, >= 1): faster, fewer far tags; decoding and refinement use
   // the full image.
-  // Defaults 1.5 and 0.8 (libapriltag's: 2 and 0) are measured
-  // (benchmarks/README.md, docs/tags.md): on rendered C920 frames with
-  // sensor noise (sigma 2 grey levels) the unblurred quad search segments
-  // the noise of every flat wall into thousands of clusters (26 ms per
-  // 1280x720 frame on 2 threads); the blur takes it to 5 ms, and decimating
-  // by 1.5 instead of 2 keeps the far oblique tags (176 of 180 tag views at
-  // 4-5 m and 0-60 deg against 168 for 2 / 0).
+  // Defaults 1.5 and 0.8 (libapriltag's: 2 and 0): on noisy frames the
+  // unblurred quad search segments every flat wall's noise into thousands
+  // of clusters, and decimating by 2 loses far oblique tags (docs/tags.md,
+  // "Detector settings", for the figures).
   double quad_decimate = 1.5;
   // Gaussian blur (sigma, pixels of the decimated image) before quad search;
   // 0 = none, < 0 sharpens (libapriltag's quad_sigma; its header: "very noisy

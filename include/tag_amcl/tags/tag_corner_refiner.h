@@ -1,6 +1,10 @@
 #pragma once
 // Sub-pixel corners of a decoded tag by aligning the tag's known pattern to
-// the image (photometric refinement). libapriltag fits each of the quad's
+// the image (photometric refinement), in raw pixels (OpenCV's convention).
+// When it refuses (reasons at the end), the caller's corners are left as
+// they were. Caches templates: not thread-safe, one refiner per thread.
+//
+// libapriltag fits each of the quad's
 // four edges to the gradient along that edge only; once the id is known,
 // every black/white boundary of the printed pattern (border and data bits:
 // for tag36h11 several times the outer square's perimeter) says where the

@@ -26,8 +26,6 @@ class TagFamily {
 
   const std::string& name() const { return name_; }
   int codeCount() const;
-  int totalWidth() const;
-  int widthAtBorder() const;
   // Throws std::out_of_range for an id outside [0, codeCount()).
   TagPattern pattern(int id) const;
 

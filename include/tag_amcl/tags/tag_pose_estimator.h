@@ -1,14 +1,16 @@
 #pragma once
-// Pose of one detected tag from its four corners (issue 4, item 2): the
-// corners are undistorted with the camera's calibration (cv::undistortPoints;
-// distortion models plumb_bob, rational_polynomial, equidistant, none), so raw
-// unrectified images work, then cv::solvePnP(SOLVEPNP_IPPE_SQUARE) solves the
-// pose from the normalised corners (identity camera matrix). Both IPPE
-// solutions are refined by Levenberg-Marquardt (solvePnPRefineLM) and the
-// one with the smaller reprojection error through the full camera model is
-// kept: IPPE's homography fit is not the least-squares pose for noisy
-// corners (on the real rotation series the refinement halves the yaw
-// error, docs/tags.md).
+// Pose of one detected tag in the camera's optical frame from its four
+// corners in the raw (unrectified) image, with the reprojection error that
+// says how well it fits; a degenerate quad or a failed solve is refused with
+// the reason. estimate() is const and keeps no state between calls.
+//
+// The corners are undistorted with the camera's calibration (cv::undistortPoints;
+// distortion models plumb_bob, rational_polynomial, equidistant, none), then
+// cv::solvePnP(SOLVEPNP_IPPE_SQUARE) solves the pose from the normalised
+// corners (identity camera matrix). Both IPPE solutions are refined by
+// Levenberg-Marquardt (solvePnPRefineLM) and the one with the smaller
+// reprojection error through the full camera model is kept: IPPE's
+// homography fit is not the least-squares pose for noisy corners (docs/tags.md).
 //
 // Tag frame: origin the tag centre, x right, y up, z out of the printed face
 // (the simulator's WorldTag frame). Detection corner i is at
