@@ -23,7 +23,7 @@ bool ScanDriver::isStale(double stamp) const {
 }
 
 DrivenScan ScanDriver::process(Localizer* localizer, const LaserScan& scan, const OdometryAtScan& odometry,
-                                          const BeforeUpdate& before_update) {
+                               const BeforeUpdate& before_update) {
   DrivenScan result;
   if (isStale(scan.stamp)) {
     result.outcome = ScanOutcome::kStale;

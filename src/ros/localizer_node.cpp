@@ -459,17 +459,24 @@ void LocalizerNode::scanReceived(const sensor_msgs::LaserScanConstPtr& msg) {
   processPendingScans();
 }
 
-void LocalizerNode::pollPendingScans(const ros::SteadyTimerEvent&) { processPendingScans(); }
+void LocalizerNode::pollPendingScans(const ros::SteadyTimerEvent&) {
+  processPendingScans();
+  // Idle until a scan waits again. Stopped here, at the poll's rate, not
+  // each time tf releases the queue: starting and stopping a roscpp timer
+  // wakes its thread, twice a scan otherwise.
+  if (scan_queue_->empty()) {
+    scan_poll_timer_.stop();
+    scan_poll_running_ = false;
+  }
+}
 
 void LocalizerNode::processPendingScans() {
   scan_queue_->process(
       *tf_buffer_, ros::Time::now(), [this](const sensor_msgs::LaserScanConstPtr& scan) { processScan(scan); },
       [this](const sensor_msgs::LaserScanConstPtr& scan, const std::string& why) { scanDropped(scan, why); });
-  // Poll tf only while something waits for it.
-  if (scan_queue_->empty()) {
-    scan_poll_timer_.stop();
-  } else {
+  if (!scan_queue_->empty() && !scan_poll_running_) {
     scan_poll_timer_.start();
+    scan_poll_running_ = true;
   }
 }
 

@@ -17,13 +17,14 @@ void ScanQueue::process(const tf2_ros::Buffer& tf, const ros::Time& now, const R
   while (!pending_.empty()) {
     const Pending front = pending_.front();
     const std::string& frame = front.scan->header.frame_id;
-    std::string error;
     if (frame.empty()) {
       pending_.pop_front();
       dropped(front.scan, "the scan has an empty frame_id");
       continue;
     }
-    if (tf.canTransform(params_.target_frame, frame, front.scan->header.stamp, &error)) {
+    // Without an error string: tf2 formats one (snprintf of stamps) for
+    // every scan that still waits, at every tf message.
+    if (tf.canTransform(params_.target_frame, frame, front.scan->header.stamp)) {
       pending_.pop_front();
       ready(front.scan);
       continue;
@@ -38,6 +39,8 @@ void ScanQueue::process(const tf2_ros::Buffer& tf, const ros::Time& now, const R
     // (Time running backwards makes the wait negative: the node's time-jump
     // reset clears the queue then, without a misleading warning.)
     if (now - front.received_at > ros::Duration(params_.timeout)) {
+      std::string error;
+      tf.canTransform(params_.target_frame, frame, front.scan->header.stamp, &error);
       pending_.pop_front();
       dropped(front.scan, error.empty() ? std::string("no transform") : error);
       continue;

@@ -34,7 +34,9 @@ struct ScanDriverParams {
 // why in *error, when odometry does not cover that time.
 using OdometryAtScan = std::function<bool(double offset, Pose2* odom_pose, std::string* error)>;
 
-enum class ScanOutcome { kProcessed, kStale, kNoOdometry };
+enum class ScanOutcome { kProcessed,
+                         kStale,
+                         kNoOdometry };
 
 struct DrivenScan {
   ScanOutcome outcome = ScanOutcome::kStale;

@@ -109,7 +109,8 @@ class LocalizerNode {
   MapToOdomStamps map_to_odom_stamps_{0.0};  // transform_tolerance set once loaded
   std::unique_ptr<ScanQueue> scan_queue_;
   std::unique_ptr<ScanDriver> scan_driver_;  // stale scans, odometry, Localizer::processScan
-  ros::SteadyTimer scan_poll_timer_;  // runs only while scans wait for tf
+  ros::SteadyTimer scan_poll_timer_;  // runs only while scans wait for tf (or until its next tick)
+  bool scan_poll_running_ = false;
   ros::Subscriber scan_subscriber_, initial_pose_subscriber_, map_subscriber_, tag_seed_subscriber_;
   ros::Publisher pose_publisher_, particle_publisher_, status_publisher_, scan_fit_publisher_;
   ros::Publisher map_publisher_, map_metadata_publisher_;

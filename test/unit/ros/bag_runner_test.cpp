@@ -27,7 +27,7 @@ Scenario LaserOnlyFactory() {
   Scenario s = LoadScenario(std::string(TAG_AMCL_SOURCE_DIR) + "/scenarios/factory.yaml");
   s.seed = 3;
   s.duration = 25.0;
-  s.camera.enabled = false;   // the bag runner reads scans and tf only
+  s.camera.enabled = false;  // the bag runner reads scans and tf only
   s.omnicam.enabled = false;
   return s;
 }
@@ -81,9 +81,11 @@ TEST(BagRunnerTest, ASimulatorBagGivesTheSimulatedRunsTrajectory) {
     final_error = std::hypot(r.pose_in_map.x - row->second.truth.x, r.pose_in_map.y - row->second.truth.y);
   });
 
-  std::printf("bag vs simulated run: %d scans compared, %d updates, difference mean %.4f m, max %.4f m; "
-              "final error %.3f m\n", compared, estimates, sum_difference / std::max(compared, 1), max_difference,
-              final_error);
+  std::printf(
+      "bag vs simulated run: %d scans compared, %d updates, difference mean %.4f m, max %.4f m; "
+      "final error %.3f m\n",
+      compared, estimates, sum_difference / std::max(compared, 1), max_difference,
+      final_error);
   EXPECT_EQ(summary.scans_malformed, 0);
   EXPECT_EQ(summary.scans_stale, 0);
   EXPECT_LE(summary.scans_without_odometry, 1);  // a first scan before the first odometry
