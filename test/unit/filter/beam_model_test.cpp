@@ -11,6 +11,7 @@
 #include "testing/particle_stats.h"
 #include "testing/scan_simulator.h"
 #include "testing/worlds.h"
+#include "unit/filter/sensor_model_checks.h"
 
 namespace tag_amcl {
 namespace {
@@ -163,11 +164,7 @@ TEST_F(BeamModelBox, LaserMountIsUsedForTheRay) {
   // Laser 1 m ahead of the base: from the base at (1.05, 1.55) the wall is
   // 1.85 m ahead of the laser. A reading of 1.85 scores as at the previous
   // pose; a base-centred cast would expect 2.85.
-  LaserScan scan;
-  scan.ranges = {1.85f};
-  scan.range_min = 0.1;
-  scan.range_max = 10.0;
-  scan.laser_in_base = Pose2(1.0, 0.0, 0.0);
+  const LaserScan scan = testing::OneBeamScan(1.85f, Pose2(1.0, 0.0, 0.0));
   BeamSelectionParams selection;
   selection.keep_max_range = true;
   SelectedBeams beams;
@@ -197,12 +194,7 @@ TEST(BeamModel, TruePoseScoresHigherThanDisplacedPoses) {
   ASSERT_GT(SelectBeams(testing::SimulateScan(map, truth, geometry), selection, &beams), 30);
   const std::vector<Pose2> poses = {truth, truth * Pose2(0.2, 0, 0), truth * Pose2(0, 0.2, 0),
                                     truth * Pose2(0, 0, 0.15), truth * Pose2(-0.15, 0, -0.1)};
-  ParticleSet set(poses.size());
-  set.resize(poses.size());
-  for (size_t i = 0; i < poses.size(); ++i) set.setPose(i, poses[i]);
-  std::vector<double> ll(poses.size());
-  model.computeLogLikelihood(beams, set, ll.data());
-  for (size_t i = 1; i < poses.size(); ++i) EXPECT_GT(ll[0], ll[i]) << "displaced pose " << i;
+  testing::ExpectTruePoseScoresHighest(&model, beams, poses);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "testing/particle_stats.h"
 #include "testing/scan_simulator.h"
 #include "testing/worlds.h"
+#include "unit/filter/sensor_model_checks.h"
 
 namespace tag_amcl {
 namespace {
@@ -97,11 +98,7 @@ TEST_F(LikelihoodFieldModelTest, NoBeamsGivesLogOne) {
 TEST_F(LikelihoodFieldModelTest, LaserMountOffsetIsPartOfTheEndpoints) {
   // Laser 0.5 m ahead of the base: a 0.5 m reading from a base at cell
   // (5, 10) reaches the wall.
-  LaserScan scan;
-  scan.ranges = {0.5f};
-  scan.range_min = 0.1;
-  scan.range_max = 10.0;
-  scan.laser_in_base = Pose2(0.5, 0.0, 0.0);
+  const LaserScan scan = testing::OneBeamScan(0.5f, Pose2(0.5, 0.0, 0.0));
   SelectedBeams beams;
   ASSERT_EQ(SelectBeams(scan, BeamSelectionParams(), &beams), 1);
   EXPECT_NEAR(score(Pose2(0.55, 1.05, 0.0), beams), std::log(1 + std::pow(Pz(0.0, 10), 3)), 1e-6);
@@ -151,12 +148,7 @@ TEST(LikelihoodFieldModel, TruePoseScoresHigherThanDisplacedPoses) {
                                     truth * Pose2(0, -0.2, 0),
                                     truth * Pose2(0, 0, 0.2),
                                     truth * Pose2(-0.1, 0.1, -0.1)};
-  ParticleSet set(poses.size());
-  set.resize(poses.size());
-  for (size_t i = 0; i < poses.size(); ++i) set.setPose(i, poses[i]);
-  std::vector<double> ll(poses.size());
-  model.computeLogLikelihood(beams, set, ll.data());
-  for (size_t i = 1; i < poses.size(); ++i) EXPECT_GT(ll[0], ll[i]) << "displaced pose " << i;
+  testing::ExpectTruePoseScoresHighest(&model, beams, poses);
 }
 
 }  // namespace

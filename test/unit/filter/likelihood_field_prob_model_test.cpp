@@ -10,6 +10,7 @@
 #include "testing/particle_stats.h"
 #include "testing/scan_simulator.h"
 #include "testing/worlds.h"
+#include "unit/filter/sensor_model_checks.h"
 
 namespace tag_amcl {
 namespace {
@@ -129,12 +130,7 @@ TEST(LikelihoodFieldProbModel, TruePoseScoresHigherThanDisplacedPoses) {
   ASSERT_GT(SelectBeams(testing::SimulateScan(map, truth, geometry), BeamSelectionParams(), &beams), 30);
   const std::vector<Pose2> poses = {truth, truth * Pose2(0.2, 0, 0), truth * Pose2(0, 0.2, 0),
                                     truth * Pose2(0, 0, 0.15)};
-  ParticleSet set(poses.size());
-  set.resize(poses.size());
-  for (size_t i = 0; i < poses.size(); ++i) set.setPose(i, poses[i]);
-  std::vector<double> ll(poses.size());
-  model.computeLogLikelihood(beams, set, ll.data());
-  for (size_t i = 1; i < poses.size(); ++i) EXPECT_GT(ll[0], ll[i]) << "displaced pose " << i;
+  testing::ExpectTruePoseScoresHighest(&model, beams, poses);
 }
 
 }  // namespace
