@@ -410,6 +410,16 @@ class LocalizerKidnapTest : public ::testing::Test {
     ASSERT_EQ(localizer->state(), LocalizationState::kTracking);
     ASSERT_TRUE(PoseNear(localizer->estimate(), pose, 0.05, 0.03));
   }
+  // Carried from here_ to far_ while odometry says it stayed: forced updates
+  // (at most 10) until KIDNAPPED.
+  void carryAwayUntilKidnapped(Localizer* localizer, double* stamp) const {
+    for (int k = 0; k < 10 && localizer->state() != LocalizationState::kKidnapped; ++k) {
+      localizer->requestNoMotionUpdate();
+      localizer->processScan(here_, scanAt(far_, *stamp));
+      *stamp += 0.25;
+    }
+    ASSERT_EQ(localizer->state(), LocalizationState::kKidnapped);
+  }
 
   std::shared_ptr<const OccupancyMap> map_;
   LocalizerParams params_;
@@ -523,12 +533,7 @@ TEST_F(LocalizerKidnapTest, FallbackSaysWhyInTheTransitionReason) {
   Localizer localizer(params_, map_);
   double stamp = 0.0;
   startTracking(&localizer, here_, &stamp);
-  for (int k = 0; k < 10 && localizer.state() != LocalizationState::kKidnapped; ++k) {
-    localizer.requestNoMotionUpdate();
-    localizer.processScan(here_, scanAt(far_, stamp));
-    stamp += 0.25;
-  }
-  ASSERT_EQ(localizer.state(), LocalizationState::kKidnapped);
+  ASSERT_NO_FATAL_FAILURE(carryAwayUntilKidnapped(&localizer, &stamp));
   stamp += 2.5;
   ASSERT_TRUE(localizer.processScan(here_, scanAt(far_, stamp)).fell_back_to_global);
   EXPECT_TRUE(Contains(localizer.transitionReason(), "no tag seed within kidnap_fallback_timeout"))
@@ -541,12 +546,7 @@ TEST_F(LocalizerKidnapTest, ASeedBeforeTheTimeoutReseedsInsteadOfFallingBack) {
   Localizer localizer(params_, map_);
   double stamp = 0.0;
   startTracking(&localizer, here_, &stamp);
-  for (int k = 0; k < 10 && localizer.state() != LocalizationState::kKidnapped; ++k) {
-    localizer.requestNoMotionUpdate();
-    localizer.processScan(here_, scanAt(far_, stamp));
-    stamp += 0.25;
-  }
-  ASSERT_EQ(localizer.state(), LocalizationState::kKidnapped);
+  ASSERT_NO_FATAL_FAILURE(carryAwayUntilKidnapped(&localizer, &stamp));
   stamp += 1.0;
   TagSeed seed;
   seed.base_in_map = far_;
@@ -575,12 +575,7 @@ TEST_F(LocalizerKidnapTest, NoFallbackByDefault) {
   Localizer localizer(params_, map_);
   double stamp = 0.0;
   startTracking(&localizer, here_, &stamp);
-  for (int k = 0; k < 10 && localizer.state() != LocalizationState::kKidnapped; ++k) {
-    localizer.requestNoMotionUpdate();
-    localizer.processScan(here_, scanAt(far_, stamp));
-    stamp += 0.25;
-  }
-  ASSERT_EQ(localizer.state(), LocalizationState::kKidnapped);
+  ASSERT_NO_FATAL_FAILURE(carryAwayUntilKidnapped(&localizer, &stamp));
   // 60 s of scans, every 0.5 s (no filter update: nothing moves).
   for (int k = 0; k < 120; ++k) {
     stamp += 0.5;
