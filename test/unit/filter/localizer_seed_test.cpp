@@ -24,6 +24,7 @@
 #include "testing/scan_simulator.h"
 #include "testing/shared_data.h"
 #include "testing/worlds.h"
+#include "unit/filter/room_localizer_test.h"
 
 namespace tag_amcl {
 namespace {
@@ -32,11 +33,7 @@ using testing::ComputeSampleStats;
 using testing::PoseNear;
 using testing::SampleStats;
 
-bool HasErrorNaming(const std::vector<std::string>& errors, const std::string& text) {
-  for (const auto& e : errors)
-    if (e.find(text) != std::string::npos) return true;
-  return false;
-}
+using testing::HasErrorNaming;
 
 bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -121,26 +118,14 @@ TEST(SeedOutcome, Names) {
 
 // --- Localizer seeding -----------------------------------------------------------
 
-class LocalizerSeedTest : public ::testing::Test {
+class LocalizerSeedTest : public testing::RoomLocalizerTest {
  protected:
-  LocalizerSeedTest() : map_(std::make_shared<const OccupancyMap>(testing::RoomMap())) {
-    // seed_particles differs from min and max so the count says who chose it.
-    params_.filter.min_particles = 100;
+  LocalizerSeedTest() {
+    // seed_particles differs from min (100) and max so the count says who chose it.
     params_.filter.max_particles = 2000;
     params_.seeding.seed_particles = 300;
-    params_.motion.type = MotionModelType::kDiffCorrected;
-    params_.motion.alpha1 = params_.motion.alpha2 = params_.motion.alpha3 = params_.motion.alpha4 = 0.01;
-    params_.laser.beams.max_beams = 30;
-    params_.update_min_d = 0.2;
-    params_.update_min_a = 0.5;
-    params_.resample_interval = 2;
-    params_.random_seed = 1;
-    geometry_.angle_min = -M_PI;
-    geometry_.angle_increment = 2 * M_PI / 90;
-    geometry_.beam_count = 90;
   }
 
-  LaserScan scanAt(const Pose2& base_in_map) const { return testing::SimulateScan(*map_, base_in_map, geometry_); }
   // A scan with no usable reading: the filter update carries no weighing,
   // so the set is exactly what seeding drew.
   LaserScan blindScan() const {
@@ -162,12 +147,6 @@ class LocalizerSeedTest : public ::testing::Test {
     ASSERT_TRUE(PoseNear(localizer->estimate(), truth_, 0.05, 0.03));
   }
 
-  std::shared_ptr<const OccupancyMap> map_;
-  LocalizerParams params_;
-  testing::ScanGeometry geometry_;
-  // Robot in the map (6 m x 4 m room); odometry equals the map pose unless a
-  // test says otherwise.
-  const Pose2 truth_{1.0, 2.5, 0.2};
   // Another free place in the room, 2.9 m away.
   const Pose2 elsewhere_{3.6, 1.0, -2.0};
 };

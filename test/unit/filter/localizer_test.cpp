@@ -14,17 +14,14 @@
 #include "testing/pose_matchers.h"
 #include "testing/scan_simulator.h"
 #include "testing/worlds.h"
+#include "unit/filter/room_localizer_test.h"
 
 namespace tag_amcl {
 namespace {
 
 using testing::PoseNear;
 
-bool HasErrorNaming(const std::vector<std::string>& errors, const std::string& name) {
-  for (const auto& e : errors)
-    if (e.find(name) != std::string::npos) return true;
-  return false;
-}
+using testing::HasErrorNaming;
 
 // --- ValidateLocalizerParams ------------------------------------------------
 
@@ -70,32 +67,13 @@ TEST(ValidateLocalizerParams, ReportsEveryProblemAtOnce) {
 
 // --- Localizer ------------------------------------------------------------------
 
-class LocalizerTest : public ::testing::Test {
+// The room fixture as it is (max_particles 500); odometry equals the map
+// pose in these tests.
+class LocalizerTest : public testing::RoomLocalizerTest {
  protected:
   using UUT = Localizer;
-  LocalizerTest() : map_(std::make_shared<const OccupancyMap>(testing::RoomMap())) {
-    params_.filter.min_particles = 100;
-    params_.filter.max_particles = 500;
-    params_.motion.type = MotionModelType::kDiffCorrected;
-    params_.motion.alpha1 = params_.motion.alpha2 = params_.motion.alpha3 = params_.motion.alpha4 = 0.01;
-    params_.laser.beams.max_beams = 30;
-    params_.update_min_d = 0.2;
-    params_.update_min_a = 0.5;
-    params_.resample_interval = 2;
-    params_.random_seed = 1;
-    geometry_.angle_min = -M_PI;
-    geometry_.angle_increment = 2 * M_PI / 90;
-    geometry_.beam_count = 90;
-  }
-  LaserScan scanAt(const Pose2& base_in_map) const { return testing::SimulateScan(*map_, base_in_map, geometry_); }
   static Eigen::Matrix3d Tight() { return Eigen::Vector3d(0.01, 0.01, 0.005).asDiagonal(); }
   static Eigen::Matrix3d Wide() { return Eigen::Vector3d(1.0, 1.0, 0.5).asDiagonal(); }
-
-  std::shared_ptr<const OccupancyMap> map_;
-  LocalizerParams params_;
-  testing::ScanGeometry geometry_;
-  // Robot in the map; odometry equals the map pose in these tests.
-  const Pose2 truth_{1.0, 2.5, 0.2};
 };
 
 TEST_F(LocalizerTest, ConstructorRefusesBadParametersWithTheMessages) {
