@@ -8,6 +8,7 @@
 
 #include "testing/particle_stats.h"
 #include "testing/pose_matchers.h"
+#include "unit/filter/motion_model_test_fixture.h"
 
 namespace tag_amcl {
 namespace {
@@ -16,30 +17,9 @@ using testing::ComputeSampleStats;
 using testing::ParticlesAt;
 using testing::PoseNear;
 
-MotionModelParams Alphas(double a1, double a2, double a3, double a4) {
-  MotionModelParams p;
-  p.alpha1 = a1;
-  p.alpha2 = a2;
-  p.alpha3 = a3;
-  p.alpha4 = a4;
-  p.alpha5 = 0.0;
-  return p;
-}
+using testing::Alphas;  // alpha5 0: the differential model does not read it
 
-// Both variants must move particles exactly by the odometry when noise is zero.
-class DiffZeroNoise : public ::testing::TestWithParam<bool> {
- protected:
-  using UUT = DifferentialMotionModel;
-  DiffZeroNoise() : model_(Alphas(0, 0, 0, 0), GetParam()) {}
-  // Moves one particle at `start` by odom_before -> odom_now.
-  Pose2 move(const Pose2& start, const Pose2& odom_before, const Pose2& odom_now) {
-    ParticleSet set = ParticlesAt(start, 1);
-    model_.apply(odom_before, odom_now, &set, &rng_);
-    return set.pose(0);
-  }
-  UUT model_;
-  Rng rng_{1};
-};
+class DiffZeroNoise : public testing::ZeroNoiseMotionTest<DifferentialMotionModel> {};
 
 TEST_P(DiffZeroNoise, ForwardInTheParticlesFrame) {
   // Odometry drives 1 m along its +x; a particle facing map +y goes 1 m along +y.

@@ -7,6 +7,7 @@
 
 #include "testing/particle_stats.h"
 #include "testing/pose_matchers.h"
+#include "unit/filter/motion_model_test_fixture.h"
 
 namespace tag_amcl {
 namespace {
@@ -15,28 +16,9 @@ using testing::ComputeSampleStats;
 using testing::ParticlesAt;
 using testing::PoseNear;
 
-MotionModelParams Alphas(double a1, double a2, double a3, double a4, double a5) {
-  MotionModelParams p;
-  p.alpha1 = a1;
-  p.alpha2 = a2;
-  p.alpha3 = a3;
-  p.alpha4 = a4;
-  p.alpha5 = a5;
-  return p;
-}
+using testing::Alphas;
 
-class OmniZeroNoise : public ::testing::TestWithParam<bool> {
- protected:
-  using UUT = OmniMotionModel;
-  OmniZeroNoise() : model_(Alphas(0, 0, 0, 0, 0), GetParam()) {}
-  Pose2 move(const Pose2& start, const Pose2& odom_before, const Pose2& odom_now) {
-    ParticleSet set = ParticlesAt(start, 1);
-    model_.apply(odom_before, odom_now, &set, &rng_);
-    return set.pose(0);
-  }
-  UUT model_;
-  Rng rng_{1};
-};
+class OmniZeroNoise : public testing::ZeroNoiseMotionTest<OmniMotionModel> {};
 
 TEST_P(OmniZeroNoise, Forward) {
   EXPECT_TRUE(PoseNear(move(Pose2(2, 3, M_PI / 2), Pose2(), Pose2(1, 0, 0)), Pose2(2, 4, M_PI / 2), 1e-12));
