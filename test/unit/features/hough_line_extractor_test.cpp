@@ -19,19 +19,8 @@ namespace {
 
 using testing::Deg;
 using testing::S300;
+using testing::TiltedRoom;
 using testing::Wall;
-
-// A 9 m x 6 m room turned by 17 degrees, with a 2.5 m wall stub at 60 degrees to it.
-std::vector<Wall> TiltedRoom() {
-  const Pose2 room(1.0, -2.0, 17.0 * M_PI / 180.0);
-  auto at = [&](double x, double y) {
-    Eigen::Vector2d p;
-    room.transformPoint(x, y, &p.x(), &p.y());
-    return p;
-  };
-  return {{at(0, 0), at(9, 0)}, {at(9, 0), at(9, 6)}, {at(9, 6), at(0, 6)}, {at(0, 6), at(0, 0)},
-          {at(6.5, 6), at(6.5 + 2.5 * std::cos(-M_PI / 3), 6 + 2.5 * std::sin(-M_PI / 3))}};
-}
 
 // The extracted line matching a true one (same orientation within 2 deg, c within 5 cm), or nullptr.
 const LineSegment* Match(const std::vector<LineSegment>& found, const LineSegment& truth) {

@@ -16,18 +16,8 @@ namespace tag_amcl {
 namespace {
 
 using testing::Deg;
+using testing::TiltedRoom;
 using testing::Wall;
-
-std::vector<Wall> TiltedRoom() {
-  const Pose2 room(1.0, -2.0, 17.0 * M_PI / 180.0);
-  auto at = [&](double x, double y) {
-    Eigen::Vector2d p;
-    room.transformPoint(x, y, &p.x(), &p.y());
-    return p;
-  };
-  return {{at(0, 0), at(9, 0)}, {at(9, 0), at(9, 6)}, {at(9, 6), at(0, 6)}, {at(0, 6), at(0, 0)},
-          {at(6.5, 6), at(6.5 + 2.5 * std::cos(-M_PI / 3), 6 + 2.5 * std::sin(-M_PI / 3))}};
-}
 
 // The walls as a feature map (their true lines, seen from inside the room).
 FeatureMap WallMap(const std::vector<Wall>& walls, const Eigen::Vector2d& inside) {
