@@ -14,17 +14,7 @@
 namespace tag_amcl {
 namespace {
 
-// Distance from (x, y) inside the rectangle [x0, x1] x [y0, y1] to its
-// boundary along heading a.
-double AnalyticRange(double x, double y, double a, double x0, double y0, double x1, double y1) {
-  const double c = std::cos(a), s = std::sin(a);
-  double t = std::numeric_limits<double>::infinity();
-  if (c > 1e-12) t = std::min(t, (x1 - x) / c);
-  if (c < -1e-12) t = std::min(t, (x0 - x) / c);
-  if (s > 1e-12) t = std::min(t, (y1 - y) / s);
-  if (s < -1e-12) t = std::min(t, (y0 - y) / s);
-  return t;
-}
+using testing::AnalyticRange;
 
 GridRayCaster CasterOf(const OccupancyMap& map) {
   std::vector<uint8_t> labels(map.cells().size());

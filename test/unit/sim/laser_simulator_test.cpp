@@ -14,15 +14,7 @@
 namespace tag_amcl {
 namespace {
 
-double AnalyticRange(double x, double y, double a, double x0, double y0, double x1, double y1) {
-  const double c = std::cos(a), s = std::sin(a);
-  double t = std::numeric_limits<double>::infinity();
-  if (c > 1e-12) t = std::min(t, (x1 - x) / c);
-  if (c < -1e-12) t = std::min(t, (x0 - x) / c);
-  if (s > 1e-12) t = std::min(t, (y1 - y) / s);
-  if (s < -1e-12) t = std::min(t, (y0 - y) / s);
-  return t;
-}
+using testing::AnalyticRange;
 
 std::unique_ptr<World> BoxWorld() {
   return std::make_unique<World>(testing::PlainWorldParams(), testing::BoxRoomMap(0.0, 0.0, 8.0, 5.0));

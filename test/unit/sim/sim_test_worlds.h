@@ -2,7 +2,9 @@
 // Worlds built in code for the simulator's tests: a rectangular room whose
 // walls lie on cell boundaries, so distances to them are known exactly.
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "tag_amcl/map/occupancy_map.h"
@@ -54,6 +56,18 @@ inline WorldParams PlainWorldParams(double wall_height = 2.5) {
   p.map_yaml = "<built in the test>";
   p.wall_height = wall_height;
   return p;
+}
+
+// Distance from (x, y) inside the rectangle [x0, x1] x [y0, y1] to its
+// boundary along heading a.
+inline double AnalyticRange(double x, double y, double a, double x0, double y0, double x1, double y1) {
+  const double c = std::cos(a), s = std::sin(a);
+  double t = std::numeric_limits<double>::infinity();
+  if (c > 1e-12) t = std::min(t, (x1 - x) / c);
+  if (c < -1e-12) t = std::min(t, (x0 - x) / c);
+  if (s > 1e-12) t = std::min(t, (y1 - y) / s);
+  if (s < -1e-12) t = std::min(t, (y0 - y) / s);
+  return t;
 }
 
 }  // namespace testing
