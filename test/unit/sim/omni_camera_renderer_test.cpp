@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "sim_test_worlds.h"
-#include "tag_amcl/sim/grid_ray_caster.h"
+#include "unit/features/omni_test_world.h"
 
 namespace tag_amcl {
 namespace {
@@ -71,19 +71,7 @@ TEST(OmniCameraModelTest, MirrorMustAgreeWithTheModel) {
 }
 
 // A 6 m x 4 m room, a full-height pillar and a door painted on the north wall.
-std::unique_ptr<World> EdgeWorld() {
-  WorldParams p = testing::PlainWorldParams(2.5);
-  WorldRegionParams door;
-  door.name = "door";
-  door.x_min = 1.0;
-  door.x_max = 1.9;
-  door.y_min = 4.0;
-  door.y_max = 4.2;
-  door.color = Rgb(90, 65, 45);
-  door.paint_height = 2.0;
-  p.regions.push_back(door);
-  return std::make_unique<World>(p, testing::WithSolid(testing::BoxRoomMap(0.0, 0.0, 6.0, 4.0), 4.0, 1.0, 4.4, 1.4));
-}
+std::unique_ptr<World> EdgeWorld() { return testing::PillarDoorWorld(); }
 
 TEST(WorldTest, VerticalEdgesAreCornersAndPaintBoundaries) {
   const auto world = EdgeWorld();
@@ -104,19 +92,8 @@ TEST(WorldTest, VerticalEdgesAreCornersAndPaintBoundaries) {
 
 // Azimuths (base frame) of the vertical edges the omnicamera at `eye` can see.
 std::vector<double> VisibleEdgeAzimuths(const World& world, const Pose2& eye) {
-  const OccupancyMap& map = world.map();
-  const GridRayCaster caster(map.width(), map.height(), map.resolution(), map.origin(), world.cellLabels());
   std::vector<double> out;
-  for (const VerticalEdge& e : world.verticalEdges()) {
-    const double d = std::hypot(e.x - eye.x, e.y - eye.y);
-    const double a = std::atan2(e.y - eye.y, e.x - eye.x);
-    bool seen = false;
-    for (double side : {-1.0, 1.0}) {
-      const GridRayHit h = caster.cast(eye.x, eye.y, a + side * 0.002, 30.0);
-      if (h.hit && std::fabs(h.range - d) < 0.05) seen = true;
-    }
-    if (seen) out.push_back(NormalizeAngle(a - eye.yaw));
-  }
+  for (const testing::VisibleEdge& e : testing::VisibleEdges(world, eye)) out.push_back(e.azimuth);
   return out;
 }
 
