@@ -92,28 +92,8 @@ TEST(BagStructureTest, NotABagIsLeftToRosbag) {
   EXPECT_EQ(BagStructureProblem(dir.file("x.bag")), "");
 }
 
-// The input fuzz_bag found: a corrupted connection record's header length;
-// rosbag asked for 2.3 GB. Refused naming the bag, nothing allocated.
-TEST(BagStructureTest, TheFuzzersOutOfMemoryBagIsRefused) {
-  const std::string path = std::string(TAG_AMCL_SOURCE_DIR) + "/test/fuzz/corpus/fuzz_bag/oom-8782e0d9";
-  EXPECT_NE(BagStructureProblem(path), "");
-  LocalizerNodeParams params;
-  auto map = std::make_shared<const OccupancyMap>(testing::BoxMap(20, 20, 0.1));
-  Localizer localizer(params.localizer, map);
-  BagRunOptions options;
-  options.bag_path = path;
-  try {
-    RunLocalizerOnBag(options, params, &localizer, [](const ScanRecord&) {});
-    ADD_FAILURE() << "no exception";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("oom-8782e0d9 cannot be read: record at byte"), std::string::npos) << e.what();
-  }
-}
-
-// The next one fuzz_bag found (test/fuzz/corpus/fuzz_bag/oom-2f0d4917): the
-// records fit, but a tf message's list of transforms claims more entries than
-// the message holds; ROS's deserializer resized the list first (583 GB).
-// Now the lists of every /tf and scan message are checked before it is read.
+// The message with which RunLocalizerOnBag (default parameters, a box map)
+// refused the bag at `path`; "" when it ran through.
 std::string RunOn(const std::string& path) {
   LocalizerNodeParams params;
   auto map = std::make_shared<const OccupancyMap>(testing::BoxMap(20, 20, 0.1));
@@ -128,6 +108,20 @@ std::string RunOn(const std::string& path) {
   return "";
 }
 
+// The input fuzz_bag found: a corrupted connection record's header length;
+// rosbag asked for 2.3 GB. Refused naming the bag, nothing allocated.
+TEST(BagStructureTest, TheFuzzersOutOfMemoryBagIsRefused) {
+  const std::string path = std::string(TAG_AMCL_SOURCE_DIR) + "/test/fuzz/corpus/fuzz_bag/oom-8782e0d9";
+  EXPECT_NE(BagStructureProblem(path), "");
+  const std::string refusal = RunOn(path);
+  EXPECT_NE(refusal, "") << "no exception";
+  EXPECT_NE(refusal.find("oom-8782e0d9 cannot be read: record at byte"), std::string::npos) << refusal;
+}
+
+// The next one fuzz_bag found (test/fuzz/corpus/fuzz_bag/oom-2f0d4917): the
+// records fit, but a tf message's list of transforms claims more entries than
+// the message holds; ROS's deserializer resized the list first (583 GB).
+// Now the lists of every /tf and scan message are checked before it is read.
 TEST(BagMessagesTest, ATfListLongerThanItsMessageIsRefused) {
   testing::TempDir dir;
   {
