@@ -18,6 +18,7 @@
 #include "tag_amcl/tags/dual_tag_solver.h"
 #include "testing/pose_matchers.h"
 #include "unit/tags/rendered_tag_scene.h"
+#include "unit/tags/tag_test_helpers.h"
 
 namespace tag_amcl {
 namespace {
@@ -51,13 +52,7 @@ const cv::Mat& Frame() {
 }
 
 TagMapEntry Entry(int id, double x, double y, const std::string& station) {
-  TagMapEntry e;
-  e.id = id;
-  e.size = 0.16;
-  e.x = x;
-  e.y = y;
-  e.z = 0.45;
-  e.yaw = 0.0;
+  TagMapEntry e = testing::MapTag(id, x, y);
   e.station = station;
   return e;
 }
