@@ -20,7 +20,6 @@ machine (the simulator slows its clock when rendering lags) still passes.
 
 import math
 import threading
-import time
 import unittest
 
 import rospy
@@ -31,17 +30,10 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, LaserScan
 from tf2_msgs.msg import TFMessage
 
+from rostest_support import wait_until
+
 PKG = "tag_amcl"
 WINDOW = 6.0  # s of simulated time over which rates are measured
-
-
-def wait_until(condition, timeout, period=0.02):
-    deadline = time.monotonic() + timeout
-    while True:
-        value = condition()
-        if value or time.monotonic() >= deadline or rospy.is_shutdown():
-            return value
-        time.sleep(period)
 
 
 class Log:
@@ -113,7 +105,7 @@ class SimNodeTest(unittest.TestCase):
         cls.listener = tf2_ros.TransformListener(cls.buffer)
         # Enough simulated time for the rates (bounded in wall time).
         wait_until(lambda: cls.scan.span() >= WINDOW and cls.omni.span() >= WINDOW and cls.image.span() >= WINDOW,
-                   timeout=100.0)
+                   timeout=100.0, period=0.02)
 
     def test_10_clock_advances(self):
         self.assertGreater(self.clock.count(), 10, "no /clock from the simulator")
