@@ -25,7 +25,7 @@ from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus, TagDetectionArray
 
 from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, assert_final_pose, play_bag,
-                             subscriber_count, wait_until, write_sim_bag)
+                             wait_for_amcl_and_tag_localizer, wait_for_pose_until, write_sim_bag)
 
 KIDNAP_TIME = SCENARIO_START_TIME + 21.0
 BAG_SECONDS = 45.0
@@ -57,15 +57,9 @@ class KidnapTest(unittest.TestCase):
         cls.truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
         cls.detections = TopicLog("/tag_localizer/detections", TagDetectionArray)
         cls.rosout = RosoutLog()
-        if not cls.status.wait_for(timeout=30.0):
-            raise RuntimeError("tag_amcl_node published no status")
-        if not wait_until(lambda: subscriber_count("/camera/image_raw") >= 1 and
-                          subscriber_count("/tag_seed") >= 1, 30.0):
-            raise RuntimeError("the nodes did not subscribe")
+        wait_for_amcl_and_tag_localizer(cls.status)
         play_bag(cls.bag, timeout=240)
-        end = SCENARIO_START_TIME + BAG_SECONDS - 1.0
-        wait_until(lambda: cls.poses.last() is not None and
-                   cls.poses.last().header.stamp.to_sec() >= end, 10.0)
+        wait_for_pose_until(cls.poses, SCENARIO_START_TIME + BAG_SECONDS - 1.0)
 
     @classmethod
     def tearDownClass(cls):

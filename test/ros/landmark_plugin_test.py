@@ -149,9 +149,7 @@ class LandmarkPluginTest(unittest.TestCase):
                 points.subscriber.get_num_connections() >= 1, 20.0), "no connection to the landmark clouds")
             support.play_bag(self.bag, rate=PLAY_RATE, timeout=120,
                              topics=support.SIM_BAG_TOPICS + ("/omnicam/image_raw",))
-            end = support.SCENARIO_START_TIME + BAG_SECONDS - 1.0
-            support.wait_until(lambda: poses.last() is not None and
-                               poses.last().header.stamp.to_sec() >= end, 10.0)
+            support.wait_for_pose_until(poses, support.SCENARIO_START_TIME + BAG_SECONDS - 1.0)
             last_status = status.last()
             support.wait_until(lambda: plugin.last() is not None and last_status is not None and
                                values(plugin.last())["updates"] >= last_status.update_count, 5.0)

@@ -41,7 +41,7 @@ from tag_amcl.msg import LocalizationStatus
 
 from rostest_support import (SCENARIO_START_TIME, NodeProcess, TopicLog, node_executable,
                              package_source_dir, pose_error, subscriber_count, truth_at,
-                             wait_until, write_sim_bag)
+                             wait_for_pose_until, wait_until, write_sim_bag)
 
 BAG_SECONDS = 12.0
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
@@ -150,9 +150,7 @@ class LaunchFilesTest(unittest.TestCase):
             "tag_map:=" + os.path.join(self.root, "config", "tags", "factory.yaml")],
             log_path, cwd=self.tmp)
         try:
-            end = SCENARIO_START_TIME + BAG_SECONDS - 1.0
-            done = wait_until(lambda: poses.last() is not None and poses.last().header.stamp.to_sec() >= end,
-                              180.0, period=0.1)
+            done = wait_for_pose_until(poses, SCENARIO_START_TIME + BAG_SECONDS - 1.0, 180.0, period=0.1)
             log.flush()
             with open(os.path.join(self.tmp, "bag_playback.log")) as f:
                 output = f.read()

@@ -111,6 +111,24 @@ def wait_until(condition, timeout, period=0.005):
         time.sleep(period)
 
 
+def wait_for_pose_until(pose_log, end, timeout=10.0, period=0.005):
+    """Waits until the last message of pose_log is stamped `end` (s) or later; whether it came."""
+    return wait_until(lambda: pose_log.last() is not None and pose_log.last().header.stamp.to_sec() >= end,
+                      timeout, period=period)
+
+
+def wait_for_amcl_and_tag_localizer(status_log, start=0, failure_prefix="", failure_details=""):
+    """Waits (30 s each) for a status of tag_amcl_node from index `start` of
+    status_log on, then for subscribers to /camera/image_raw and /tag_seed
+    (the tag localizer and tag_amcl_node); raises RuntimeError (its message
+    `failure_prefix` + what did not come [+ `failure_details`]) otherwise."""
+    if not status_log.wait_for(timeout=30.0, start=start):
+        raise RuntimeError(failure_prefix + "tag_amcl_node published no status" + failure_details)
+    if not wait_until(lambda: subscriber_count("/camera/image_raw") >= 1 and
+                      subscriber_count("/tag_seed") >= 1, 30.0):
+        raise RuntimeError(failure_prefix + "the nodes did not subscribe")
+
+
 def yaw_of(q):
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 

@@ -33,7 +33,7 @@ from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus
 
 from rostest_support import (NodeProcess, TopicLog, angle_diff, node_executable, package_source_dir, play_bag,
-                             pose_error, subscriber_count, truth_at, wait_until, yaw_of)
+                             pose_error, truth_at, wait_for_amcl_and_tag_localizer, wait_for_pose_until, yaw_of)
 
 SEEDS = (1, 2)
 CAMERA_RATE = 5.0
@@ -106,17 +106,12 @@ class TrapTest(unittest.TestCase):
         tags = NodeProcess("tag_localizer", tag_params, args=["image:=camera/image_raw"],
                            executable=node_executable("tag_localizer_node"), log_dir=cls.tmp)
         try:
-            if not cls.status.wait_for(timeout=30.0, start=s0):
-                raise RuntimeError("seed %d: tag_amcl_node published no status\n%s" % (seed, amcl.stderr()))
-            if not wait_until(lambda: subscriber_count("/camera/image_raw") >= 1 and
-                              subscriber_count("/tag_seed") >= 1, 30.0):
-                raise RuntimeError("seed %d: the nodes did not subscribe" % seed)
+            wait_for_amcl_and_tag_localizer(cls.status, start=s0, failure_prefix="seed %d: " % seed,
+                                            failure_details="\n" + amcl.stderr())
             play_bag(bag, rate=PLAY_RATE, timeout=120)
             # The filter updates (and amcl_pose) stop with the motion: the path
             # reaches P8 at 56 s and holds there.
-            end = start + LAST_MOTION - 1.0
-            wait_until(lambda: cls.poses.last() is not None and
-                       cls.poses.last().header.stamp.to_sec() >= end, 10.0)
+            wait_for_pose_until(cls.poses, start + LAST_MOTION - 1.0)
             alive = amcl.alive() and tags.alive()
         finally:
             amcl.stop()
