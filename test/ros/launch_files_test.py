@@ -39,9 +39,9 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus
 
-from rostest_support import (SCENARIO_START_TIME, NodeProcess, TopicLog, node_executable,
-                             package_source_dir, pose_error, subscriber_count, truth_at,
-                             wait_for_pose_until, wait_until, write_sim_bag)
+from rostest_support import (SCENARIO_START_TIME, NodeProcess, TopicLog, assert_final_pose, node_executable,
+                             package_source_dir, subscriber_count, wait_for_pose_until, wait_until,
+                             write_sim_bag)
 
 BAG_SECONDS = 12.0
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
@@ -156,13 +156,8 @@ class LaunchFilesTest(unittest.TestCase):
                 output = f.read()
             self.assertTrue(done, "no amcl_pose near the bag's end; roslaunch said:\n" + output[-3000:])
             self.assertTrue(any(s.state == LocalizationStatus.TRACKING for s in status.since(0)))
-            pose = poses.last()
-            reference = truth_at(truth, pose.header.stamp)
-            self.assertIsNotNone(reference, "no ground truth at the last pose's stamp")
-            xy, yaw = pose_error(pose, reference)
-            rospy.loginfo("bag_playback.launch: last pose %.4f m / %.3f deg from the truth", xy, math.degrees(yaw))
-            self.assertLessEqual(xy, MAX_XY_ERROR)
-            self.assertLessEqual(yaw, MAX_YAW_ERROR)
+            assert_final_pose(self, poses, truth, MAX_XY_ERROR, MAX_YAW_ERROR,
+                              log_format="bag_playback.launch: last pose %.4f m / %.3f deg from the truth")
             self.assertIsNone(launch.poll(), "the launch must stay up after the bag (rviz)")
             self.assertTrue(wait_until(lambda: "played through" in read_log(log_path), 60.0, period=0.1))
             self.assertIsNone(launch.poll(), "the launch must stay up after the bag (rviz)")
@@ -232,13 +227,8 @@ class LaunchFilesTest(unittest.TestCase):
             self.assertIsNotNone(tracking, "not TRACKING; roslaunch said:\n" + read_log(log_path)[-3000:])
             start = poses.count()
             self.assertIsNotNone(poses.wait_for(timeout=30.0, start=start + 5))
-            pose = poses.last()
-            reference = truth_at(truth, pose.header.stamp)
-            self.assertIsNotNone(reference, "no ground truth at the last pose's stamp")
-            xy, yaw = pose_error(pose, reference)
-            rospy.loginfo("robotino.launch on the simulator: %.4f m / %.3f deg from the truth", xy, math.degrees(yaw))
-            self.assertLessEqual(xy, 0.1)
-            self.assertLessEqual(yaw, math.radians(2.0))
+            assert_final_pose(self, poses, truth, 0.1, math.radians(2.0),
+                              log_format="robotino.launch on the simulator: %.4f m / %.3f deg from the truth")
             self.assertIsNone(launch.poll(), "robotino.launch exited")
             self.assertTrue(sim.alive(), "the simulator died: " + sim.stderr()[-2000:])
         finally:

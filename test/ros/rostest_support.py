@@ -761,15 +761,15 @@ def pose_error(pose_msg, truth):
             abs(angle_diff(yaw_of(p.orientation), truth[2])))
 
 
-def assert_final_pose(test, pose_log, truth_log, max_xy, max_yaw):
+def assert_final_pose(test, pose_log, truth_log, max_xy, max_yaw, log_format="final pose error %.4f m, %.3f deg"):
     """The last pose of pose_log is within max_xy (m) and max_yaw (rad) of the
-    ground truth at its stamp; logs the error."""
+    ground truth at its stamp; logs the error (m, deg) with log_format."""
     import rospy
     pose = pose_log.last()
     test.assertIsNotNone(pose)
     truth = truth_at(truth_log, pose.header.stamp)
     test.assertIsNotNone(truth, "no ground truth at the last pose's stamp")
     xy, yaw = pose_error(pose, truth)
-    rospy.loginfo("final pose error %.4f m, %.3f deg", xy, math.degrees(yaw))
+    rospy.loginfo(log_format, xy, math.degrees(yaw))
     test.assertLessEqual(xy, max_xy)
     test.assertLessEqual(yaw, max_yaw)
