@@ -12,36 +12,30 @@ void ParamReader::typeError(const std::string& key, const char* type) {
   errors_.push_back(sourceOf(key) + ": '" + key + "' must be " + type);
 }
 
-bool ParamReader::get(const std::string& key, double* value) {
+template <typename T>
+bool ParamReader::getTyped(const std::string& key, T* value,
+                           bool (ParamReader::*read)(const std::string&, T*) const, const char* type) {
   asked_.insert(key);
   if (!hasKey(key)) return finish(key, value, false);
-  if (readDouble(key, value)) return finish(key, value, true);
-  typeError(key, "a number");
+  if ((this->*read)(key, value)) return finish(key, value, true);
+  typeError(key, type);
   return finish(key, value, false);
+}
+
+bool ParamReader::get(const std::string& key, double* value) {
+  return getTyped(key, value, &ParamReader::readDouble, "a number");
 }
 
 bool ParamReader::get(const std::string& key, int* value) {
-  asked_.insert(key);
-  if (!hasKey(key)) return finish(key, value, false);
-  if (readInt(key, value)) return finish(key, value, true);
-  typeError(key, "an integer");
-  return finish(key, value, false);
+  return getTyped(key, value, &ParamReader::readInt, "an integer");
 }
 
 bool ParamReader::get(const std::string& key, bool* value) {
-  asked_.insert(key);
-  if (!hasKey(key)) return finish(key, value, false);
-  if (readBool(key, value)) return finish(key, value, true);
-  typeError(key, "true or false");
-  return finish(key, value, false);
+  return getTyped(key, value, &ParamReader::readBool, "true or false");
 }
 
 bool ParamReader::get(const std::string& key, std::string* value) {
-  asked_.insert(key);
-  if (!hasKey(key)) return finish(key, value, false);
-  if (readString(key, value)) return finish(key, value, true);
-  typeError(key, "a string");
-  return finish(key, value, false);
+  return getTyped(key, value, &ParamReader::readString, "a string");
 }
 
 std::vector<std::string> ParamReader::unusedKeys() const {

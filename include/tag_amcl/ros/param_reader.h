@@ -51,6 +51,11 @@ class ParamReader {
 
  private:
   void typeError(const std::string& key, const char* type);
+  // get() of one type: `read` is that type's readDouble/readInt/...; `type`
+  // says in the error what the value must be.
+  template <typename T>
+  bool getTyped(const std::string& key, T* value, bool (ParamReader::*read)(const std::string&, T*) const,
+                const char* type);
   template <typename T>
   bool finish(const std::string& key, const T* value, bool read) {
     values_[key] = *value;
