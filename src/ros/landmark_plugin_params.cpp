@@ -14,70 +14,70 @@ std::string Resolve(const std::string& path, const std::string& base_dir) {
 
 }  // namespace
 
-LandmarkPluginParams LoadLandmarkPluginParams(ParamReader* r, std::vector<std::string>* errors,
+LandmarkPluginParams LoadLandmarkPluginParams(ParamReader* reader, std::vector<std::string>* errors,
                                               const std::string& base_dir) {
   LandmarkPluginParams p;
-  LandmarkReweighterParams& lr = p.reweighter;
-  r->get("use_omnicam", &lr.use_omnicam);
-  r->get("max_frame_age", &lr.max_frame_age);
-  r->get("heading_correction", &lr.heading_correction);
-  r->get("heading_sigma", &lr.heading_sigma);
-  r->get("heading_max_sigma_xy", &lr.heading_max_sigma_xy);
-  r->get("heading_max_sigma_yaw", &lr.heading_max_sigma_yaw);
-  r->get("heading_gate", &lr.heading_gate);
-  r->get("heading_max_second_peak", &lr.heading_max_second_peak);
-  r->get("heading_min_map_clarity", &lr.heading_min_map_clarity);
-  r->get("heading_mix", &lr.heading_mix);
-  r->get("heading_stand_down_after", &lr.heading_stand_down_after);
-  r->get("heading_stand_down_updates", &lr.heading_stand_down_updates);
+  LandmarkReweighterParams& reweighter = p.reweighter;
+  reader->get("use_omnicam", &reweighter.use_omnicam);
+  reader->get("max_frame_age", &reweighter.max_frame_age);
+  reader->get("heading_correction", &reweighter.heading_correction);
+  reader->get("heading_sigma", &reweighter.heading_sigma);
+  reader->get("heading_max_sigma_xy", &reweighter.heading_max_sigma_xy);
+  reader->get("heading_max_sigma_yaw", &reweighter.heading_max_sigma_yaw);
+  reader->get("heading_gate", &reweighter.heading_gate);
+  reader->get("heading_max_second_peak", &reweighter.heading_max_second_peak);
+  reader->get("heading_min_map_clarity", &reweighter.heading_min_map_clarity);
+  reader->get("heading_mix", &reweighter.heading_mix);
+  reader->get("heading_stand_down_after", &reweighter.heading_stand_down_after);
+  reader->get("heading_stand_down_updates", &reweighter.heading_stand_down_updates);
   // Features from the scan.
-  r->get("max_range", &lr.extractor.scan.max_range);
+  reader->get("max_range", &reweighter.extractor.scan.max_range);
   // Weighting (eq. 3).
-  LandmarkWeightingParams& w = lr.weighting;
-  r->get("sigma_alpha", &w.sigma_alpha);
-  r->get("sigma_c", &w.sigma_c);
-  r->get("sigma_point", &w.sigma_point);
-  r->get("gate_chi2", &w.gate_chi2);
-  r->get("line_weight", &w.line_weight);
-  r->get("point_weight", &w.point_weight);
-  r->get("degenerate_ratio", &w.degenerate_ratio);
-  r->get("degenerate_line_weight", &w.degenerate_line_weight);
-  r->get("min_line_length", &w.min_line_length);
-  r->get("max_lines", &w.max_lines);
-  r->get("max_points", &w.max_points);
+  LandmarkWeightingParams& weighting = reweighter.weighting;
+  reader->get("sigma_alpha", &weighting.sigma_alpha);
+  reader->get("sigma_c", &weighting.sigma_c);
+  reader->get("sigma_point", &weighting.sigma_point);
+  reader->get("gate_chi2", &weighting.gate_chi2);
+  reader->get("line_weight", &weighting.line_weight);
+  reader->get("point_weight", &weighting.point_weight);
+  reader->get("degenerate_ratio", &weighting.degenerate_ratio);
+  reader->get("degenerate_line_weight", &weighting.degenerate_line_weight);
+  reader->get("min_line_length", &weighting.min_line_length);
+  reader->get("max_lines", &weighting.max_lines);
+  reader->get("max_points", &weighting.max_points);
   // Main directions.
-  MainDirectionParams& m = lr.main_direction;
-  r->get("main_direction_period", &m.period);
-  r->get("main_direction_max_offset", &m.max_offset);
-  r->get("main_direction_min_confidence", &m.min_confidence);
-  r->get("main_direction_min_scan_length", &m.min_scan_length);
-  r->get("main_direction_map_radius", &m.map_radius);
+  MainDirectionParams& main_direction = reweighter.main_direction;
+  reader->get("main_direction_period", &main_direction.period);
+  reader->get("main_direction_max_offset", &main_direction.max_offset);
+  reader->get("main_direction_min_confidence", &main_direction.min_confidence);
+  reader->get("main_direction_min_scan_length", &main_direction.min_scan_length);
+  reader->get("main_direction_map_radius", &main_direction.map_radius);
   // Feature map.
-  r->get("feature_map_file", &p.feature_map_file);
-  r->get("save_feature_map", &p.save_feature_map);
-  r->get("cell_size", &p.feature_map.cell_size);
-  r->get("face_offset", &p.feature_map.face_offset);
+  reader->get("feature_map_file", &p.feature_map_file);
+  reader->get("save_feature_map", &p.save_feature_map);
+  reader->get("cell_size", &p.feature_map.cell_size);
+  reader->get("face_offset", &p.feature_map.face_offset);
   // Omnicamera.
-  r->get("omnicam_calibration", &p.omnicam_calibration);
-  r->get("image_topic", &p.image_topic);
+  reader->get("omnicam_calibration", &p.omnicam_calibration);
+  reader->get("image_topic", &p.image_topic);
   double mx = 0.0, my = 0.0, myaw = 0.0;
-  const bool has_x = r->get("omnicam_mount_x", &mx), has_y = r->get("omnicam_mount_y", &my),
-             has_yaw = r->get("omnicam_mount_yaw", &myaw);
+  const bool has_x = reader->get("omnicam_mount_x", &mx), has_y = reader->get("omnicam_mount_y", &my),
+             has_yaw = reader->get("omnicam_mount_yaw", &myaw);
   if (has_x || has_y || has_yaw) {
     p.has_omnicam_mount = true;
     p.omnicam_mount = Pose2(mx, my, myaw);
   }
-  r->get("tf_timeout", &p.tf_timeout);
-  for (const std::string& e : r->errors()) errors->push_back(e);
+  reader->get("tf_timeout", &p.tf_timeout);
+  for (const std::string& e : reader->errors()) errors->push_back(e);
 
   p.feature_map_file = Resolve(p.feature_map_file, base_dir);
   p.save_feature_map = Resolve(p.save_feature_map, base_dir);
   p.omnicam_calibration = Resolve(p.omnicam_calibration, base_dir);
 
   // The components' messages under the keys used here.
-  for (const std::string& e : ValidateLandmarkWeightingParams(w, "")) errors->push_back(e);
-  for (const std::string& e : ValidateMainDirectionParams(m, "main_direction_")) errors->push_back(e);
-  for (const std::string& e : ValidateLandmarkReweighterParams(lr)) {
+  for (const std::string& e : ValidateLandmarkWeightingParams(weighting, "")) errors->push_back(e);
+  for (const std::string& e : ValidateMainDirectionParams(main_direction, "main_direction_")) errors->push_back(e);
+  for (const std::string& e : ValidateLandmarkReweighterParams(reweighter)) {
     bool component = false;
     for (const char* prefix : {"lines.", "edges.", "points.", "weighting.", "main_direction."}) {
       if (e.rfind(prefix, 0) == 0) component = true;
@@ -85,10 +85,10 @@ LandmarkPluginParams LoadLandmarkPluginParams(ParamReader* r, std::vector<std::s
     if (!component) errors->push_back(e);
   }
   for (const std::string& e : ValidateFeatureMapBuildParams(p.feature_map, "")) errors->push_back(e);
-  if (lr.use_omnicam && p.omnicam_calibration.empty()) {
+  if (reweighter.use_omnicam && p.omnicam_calibration.empty()) {
     errors->push_back("omnicam_calibration is required with use_omnicam true (or set use_omnicam false: lines only)");
   }
-  if (lr.use_omnicam && p.image_topic.empty()) errors->push_back("image_topic must not be empty");
+  if (reweighter.use_omnicam && p.image_topic.empty()) errors->push_back("image_topic must not be empty");
   if (!(p.tf_timeout >= 0.0)) errors->push_back("tf_timeout (" + FormatNumber(p.tf_timeout) + ") must be >= 0");
   if (p.has_omnicam_mount && !p.omnicam_mount.isFinite()) errors->push_back("omnicam_mount_* must be finite");
   return p;

@@ -4,43 +4,43 @@
 
 namespace tag_amcl {
 
-TagLocalizerNodeParams LoadTagLocalizerNodeParams(ParamReader* r, std::vector<std::string>* errors) {
+TagLocalizerNodeParams LoadTagLocalizerNodeParams(ParamReader* reader, std::vector<std::string>* errors) {
   TagLocalizerNodeParams p;
-  r->get("tag_map", &p.tag_map);
-  r->get("global_frame_id", &p.global_frame_id);
-  r->get("base_frame_id", &p.base_frame_id);
-  r->get("image_transport", &p.image_transport);
-  r->get("tf_timeout", &p.tf_timeout);
-  r->get("publish_markers", &p.publish_markers);
-  r->get("tracking_detection_rate", &p.tracking_detection_rate);
+  reader->get("tag_map", &p.tag_map);
+  reader->get("global_frame_id", &p.global_frame_id);
+  reader->get("base_frame_id", &p.base_frame_id);
+  reader->get("image_transport", &p.image_transport);
+  reader->get("tf_timeout", &p.tf_timeout);
+  reader->get("publish_markers", &p.publish_markers);
+  reader->get("tracking_detection_rate", &p.tracking_detection_rate);
 
-  AprilTagDetectorParams& d = p.localizer.detector;
-  r->get("quad_decimate", &d.quad_decimate);
-  r->get("quad_sigma", &d.quad_sigma);
-  r->get("nthreads", &d.nthreads);
-  r->get("refine_edges", &d.refine_edges);
-  r->get("decode_sharpening", &d.decode_sharpening);
-  r->get("max_hamming", &d.max_hamming);
-  r->get("min_decision_margin", &d.min_decision_margin);
-  r->get("refine_corners", &d.refine_corners);
-  r->get("refine_min_edge_px", &d.corner_refinement.min_edge_px);
-  r->get("refine_min_correlation", &d.corner_refinement.min_correlation);
-  r->get("refine_max_corner_shift", &d.corner_refinement.max_corner_shift_px);
+  AprilTagDetectorParams& detector = p.localizer.detector;
+  reader->get("quad_decimate", &detector.quad_decimate);
+  reader->get("quad_sigma", &detector.quad_sigma);
+  reader->get("nthreads", &detector.nthreads);
+  reader->get("refine_edges", &detector.refine_edges);
+  reader->get("decode_sharpening", &detector.decode_sharpening);
+  reader->get("max_hamming", &detector.max_hamming);
+  reader->get("min_decision_margin", &detector.min_decision_margin);
+  reader->get("refine_corners", &detector.refine_corners);
+  reader->get("refine_min_edge_px", &detector.corner_refinement.min_edge_px);
+  reader->get("refine_min_correlation", &detector.corner_refinement.min_correlation);
+  reader->get("refine_max_corner_shift", &detector.corner_refinement.max_corner_shift_px);
 
-  TagSolverParams& s = p.localizer.solver;
-  r->get("max_range", &s.max_range);
-  r->get("min_baseline", &s.min_baseline);
-  r->get("baseline_tolerance", &s.baseline_tolerance);
-  r->get("inlier_distance", &s.inlier_distance);
-  r->get("ransac_max_iterations", &s.ransac_max_iterations);
-  r->get("normal_yaw_sigma", &s.normal_yaw_sigma);
-  r->get("position_sigma_base", &s.position_sigma_base);
-  r->get("position_sigma_per_m", &s.position_sigma_per_m);
-  r->get("position_sigma_per_m2", &s.position_sigma_per_m2);
-  r->get("position_sigma_incidence_gain", &s.position_sigma_incidence_gain);
-  r->get("max_reprojection_error", &p.localizer.max_reprojection_error);
+  TagSolverParams& solver = p.localizer.solver;
+  reader->get("max_range", &solver.max_range);
+  reader->get("min_baseline", &solver.min_baseline);
+  reader->get("baseline_tolerance", &solver.baseline_tolerance);
+  reader->get("inlier_distance", &solver.inlier_distance);
+  reader->get("ransac_max_iterations", &solver.ransac_max_iterations);
+  reader->get("normal_yaw_sigma", &solver.normal_yaw_sigma);
+  reader->get("position_sigma_base", &solver.position_sigma_base);
+  reader->get("position_sigma_per_m", &solver.position_sigma_per_m);
+  reader->get("position_sigma_per_m2", &solver.position_sigma_per_m2);
+  reader->get("position_sigma_incidence_gain", &solver.position_sigma_incidence_gain);
+  reader->get("max_reprojection_error", &p.localizer.max_reprojection_error);
 
-  for (const auto& e : r->errors()) errors->push_back(e);
+  for (const auto& e : reader->errors()) errors->push_back(e);
   if (p.tag_map.empty()) errors->push_back("~tag_map (the tag map YAML file) is required");
   if (p.image_transport != "raw" && p.image_transport != "compressed") {
     errors->push_back("image_transport '" + p.image_transport + "' is not one of raw, compressed");
