@@ -55,12 +55,7 @@ std::string WriteLandmarkKeys(const std::string& source, const std::string& scra
   if (source != "default") {
     const YAML::Node root = YAML::LoadFile(source);
     if (root.IsMap() && root["measurement_plugins"]) {
-      std::string name;
-      for (const YAML::Node& entry : root["measurement_plugins"]) {
-        if (entry["type"] && entry["type"].as<std::string>() == "tag_amcl/LandmarkMeasurementModel") {
-          name = entry["name"].as<std::string>();
-        }
-      }
+      const std::string name = tag_amcl::LandmarkPluginName(root["measurement_plugins"]);
       if (name.empty()) throw std::runtime_error("--landmarks " + source + ": no tag_amcl/LandmarkMeasurementModel");
       if (root[name]) keys = root[name];
     } else if (root.IsMap()) {

@@ -69,12 +69,7 @@ std::string LandmarkParamFile(const std::string& source, const std::string& scra
       throw std::runtime_error("--landmarks " + source + ": " + e.what());
     }
     if (root.IsMap() && root["measurement_plugins"]) {
-      std::string name;
-      for (const YAML::Node& entry : root["measurement_plugins"]) {
-        if (entry["type"] && entry["type"].as<std::string>() == "tag_amcl/LandmarkMeasurementModel") {
-          name = entry["name"].as<std::string>();
-        }
-      }
+      const std::string name = tag_amcl::LandmarkPluginName(root["measurement_plugins"]);
       if (name.empty()) throw std::runtime_error("--landmarks " + source + ": measurement_plugins has no tag_amcl/LandmarkMeasurementModel");
       if (root[name] && !root[name].IsMap()) throw std::runtime_error("--landmarks " + source + ": '" + name + "' must be a mapping");
       if (root[name]) keys = root[name];

@@ -94,4 +94,14 @@ LandmarkPluginParams LoadLandmarkPluginParams(ParamReader* reader, std::vector<s
   return p;
 }
 
+std::string LandmarkPluginName(const YAML::Node& measurement_plugins) {
+  std::string name;
+  for (const YAML::Node& entry : measurement_plugins) {
+    if (entry["type"] && entry["type"].as<std::string>() == "tag_amcl/LandmarkMeasurementModel") {
+      name = entry["name"].as<std::string>();
+    }
+  }
+  return name;
+}
+
 }  // namespace tag_amcl

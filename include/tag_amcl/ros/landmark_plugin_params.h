@@ -3,6 +3,8 @@
 // ~<name>/... of tag_amcl_node) and of `tag_amcl_sim_run --landmarks`, mapped
 // in this one place: the same keys mean the same in both. Angles in radians.
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 #include <vector>
 
@@ -31,5 +33,10 @@ struct LandmarkPluginParams {
 // paths are resolved against base_dir when it is not empty.
 LandmarkPluginParams LoadLandmarkPluginParams(ParamReader* reader, std::vector<std::string>* errors,
                                               const std::string& base_dir = "");
+
+// The name under which `measurement_plugins` (of a tag_amcl_node parameter
+// file: a list of {name, type}) holds a tag_amcl/LandmarkMeasurementModel
+// (the last one), or "" when it holds none.
+std::string LandmarkPluginName(const YAML::Node& measurement_plugins);
 
 }  // namespace tag_amcl
