@@ -395,6 +395,21 @@ void LoadCalibration(Reader* r, const std::string& name, const char* expected, c
   }
 }
 
+// The keys the camera and the omnicamera share, in this order: enabled,
+// rate, time_offset, calibration (resolved against `base` into
+// calibration_file) and frame_id. Returns the calibration as written.
+template <typename CameraParams>
+std::string ReadSharedCameraKeys(Reader& c, const std::string& base, CameraParams* p) {
+  c.boolean("enabled", &p->enabled);
+  c.num("rate", &p->rate);
+  c.num("time_offset", &p->time_offset);
+  std::string calibration;
+  c.str("calibration", &calibration);
+  p->calibration_file = Resolve(base, calibration);
+  c.str("frame_id", &p->frame_id);
+  return calibration;
+}
+
 void ReadSceneParams(Reader& r, SceneRenderParams* p) {
   r.integer("edge_samples", &p->edge_samples);
   r.num("edge_threshold", &p->edge_threshold);
@@ -451,13 +466,7 @@ void ReadSensors(Reader& r, const std::string& base, std::vector<std::string>* e
   if (r.has("camera")) {
     Reader c = r.child("camera");
     CameraSimParams& p = s->camera;
-    c.boolean("enabled", &p.enabled);
-    c.num("rate", &p.rate);
-    c.num("time_offset", &p.time_offset);
-    std::string calibration;
-    c.str("calibration", &calibration);
-    p.calibration_file = Resolve(base, calibration);
-    c.str("frame_id", &p.frame_id);
+    const std::string calibration = ReadSharedCameraKeys(c, base, &p);
     c.str("optical_frame_id", &p.optical_frame_id);
     c.mount("mount", &p.camera_in_base);
     c.str("encoding", &p.render.encoding);
@@ -488,13 +497,7 @@ void ReadSensors(Reader& r, const std::string& base, std::vector<std::string>* e
   if (r.has("omnicam")) {
     Reader c = r.child("omnicam");
     OmniCameraSimParams& p = s->omnicam;
-    c.boolean("enabled", &p.enabled);
-    c.num("rate", &p.rate);
-    c.num("time_offset", &p.time_offset);
-    std::string calibration;
-    c.str("calibration", &calibration);
-    p.calibration_file = Resolve(base, calibration);
-    c.str("frame_id", &p.frame_id);
+    const std::string calibration = ReadSharedCameraKeys(c, base, &p);
     c.mount("mount", &p.omnicam_in_base);
     c.str("encoding", &p.render.encoding);
     ReadSceneParams(c, &p.render.scene);
