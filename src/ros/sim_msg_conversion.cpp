@@ -13,6 +13,25 @@ void FillTwist(const BodyTwist& t, geometry_msgs::Twist* msg) {
   msg->angular.z = t.wz;
 }
 
+// The stamp and the two frames of a message from a simulated pose (an
+// odometry or the ground truth: stamp, frame_id, child_frame_id).
+template <typename SimPose, typename Msg>
+void FillStampAndFrames(const SimPose& s, Msg* msg) {
+  msg->header.stamp = ToRosTime(s.stamp);
+  msg->header.frame_id = s.frame_id;
+  msg->child_frame_id = s.child_frame_id;
+}
+
+// Stamp, frames, pose and twist of a simulated pose; no covariance.
+template <typename SimPose>
+nav_msgs::Odometry OdometryMsgOf(const SimPose& s) {
+  nav_msgs::Odometry msg;
+  FillStampAndFrames(s, &msg);
+  msg.pose.pose = ToPoseMsg(s.pose);
+  FillTwist(s.twist, &msg.twist.twist);
+  return msg;
+}
+
 }  // namespace
 
 ros::Time ToRosTime(SimTime stamp) {
@@ -37,12 +56,7 @@ sensor_msgs::LaserScan ToLaserScanMsg(const SimScan& scan) {
 }
 
 nav_msgs::Odometry ToOdometryMsg(const SimOdometry& o) {
-  nav_msgs::Odometry msg;
-  msg.header.stamp = ToRosTime(o.stamp);
-  msg.header.frame_id = o.frame_id;
-  msg.child_frame_id = o.child_frame_id;
-  msg.pose.pose = ToPoseMsg(o.pose);
-  FillTwist(o.twist, &msg.twist.twist);
+  nav_msgs::Odometry msg = OdometryMsgOf(o);
   constexpr double kNotMeasured = 1e6;
   for (int k : {14, 21, 28}) {
     msg.pose.covariance[k] = kNotMeasured;
@@ -57,22 +71,12 @@ nav_msgs::Odometry ToOdometryMsg(const SimOdometry& o) {
 
 geometry_msgs::TransformStamped ToOdomTransformMsg(const SimOdometry& o) {
   geometry_msgs::TransformStamped msg;
-  msg.header.stamp = ToRosTime(o.stamp);
-  msg.header.frame_id = o.frame_id;
-  msg.child_frame_id = o.child_frame_id;
+  FillStampAndFrames(o, &msg);
   msg.transform = ToTransformMsg(o.pose);
   return msg;
 }
 
-nav_msgs::Odometry ToGroundTruthMsg(const SimGroundTruth& g) {
-  nav_msgs::Odometry msg;
-  msg.header.stamp = ToRosTime(g.stamp);
-  msg.header.frame_id = g.frame_id;
-  msg.child_frame_id = g.child_frame_id;
-  msg.pose.pose = ToPoseMsg(g.pose);
-  FillTwist(g.twist, &msg.twist.twist);
-  return msg;
-}
+nav_msgs::Odometry ToGroundTruthMsg(const SimGroundTruth& g) { return OdometryMsgOf(g); }
 
 sensor_msgs::Image ToImageMsg(const SimImage& image) {
   sensor_msgs::Image msg;
