@@ -19,11 +19,9 @@ import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus
 
-from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, assert_final_pose, play_bag,
+from rostest_support import (SCENARIO_START_TIME, RosoutLog, assert_final_pose, localization_logs, play_bag,
                              wait_for_amcl_and_tag_localizer, wait_for_pose_until, write_sim_bag)
 
 KIDNAP_TIME = SCENARIO_START_TIME + 21.0
@@ -43,9 +41,7 @@ class KidnapBlindTest(unittest.TestCase):
         cls.tmp = tempfile.mkdtemp(prefix="kidnap_blind_")
         cls.bag = os.path.join(cls.tmp, "factory_kidnap_blind.bag")
         write_sim_bag("factory_kidnap_blind", cls.bag, 5.0, duration=BAG_SECONDS)
-        cls.status = TopicLog("/tag_amcl/status", LocalizationStatus)
-        cls.poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
-        cls.truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        cls.status, cls.poses, cls.truth = localization_logs()
         cls.rosout = RosoutLog()
         wait_for_amcl_and_tag_localizer(cls.status)
         play_bag(cls.bag, rate=2.0, timeout=240)

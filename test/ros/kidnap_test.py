@@ -20,12 +20,10 @@ import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus, TagDetectionArray
 
-from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, assert_final_pose, play_bag,
-                             wait_for_amcl_and_tag_localizer, wait_for_pose_until, write_sim_bag)
+from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, assert_final_pose, localization_logs,
+                             play_bag, wait_for_amcl_and_tag_localizer, wait_for_pose_until, write_sim_bag)
 
 KIDNAP_TIME = SCENARIO_START_TIME + 21.0
 BAG_SECONDS = 45.0
@@ -52,9 +50,7 @@ class KidnapTest(unittest.TestCase):
         cls.tmp = tempfile.mkdtemp(prefix="kidnap_")
         cls.bag = os.path.join(cls.tmp, "factory_kidnap.bag")
         write_sim_bag("factory_kidnap", cls.bag, CAMERA_RATE)
-        cls.status = TopicLog("/tag_amcl/status", LocalizationStatus)
-        cls.poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
-        cls.truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        cls.status, cls.poses, cls.truth = localization_logs()
         cls.detections = TopicLog("/tag_localizer/detections", TagDetectionArray)
         cls.rosout = RosoutLog()
         wait_for_amcl_and_tag_localizer(cls.status)

@@ -35,13 +35,11 @@ import rospy
 import rostest
 import tf2_ros
 import yaml
-from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus
 
-from rostest_support import (SCENARIO_START_TIME, NodeProcess, TopicLog, assert_final_pose, node_executable,
-                             package_source_dir, subscriber_count, wait_for_pose_until, wait_until,
-                             write_sim_bag)
+from rostest_support import (SCENARIO_START_TIME, NodeProcess, assert_final_pose, localization_logs,
+                             node_executable, package_source_dir, subscriber_count, wait_for_pose_until,
+                             wait_until, write_sim_bag)
 
 BAG_SECONDS = 12.0
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
@@ -141,9 +139,7 @@ class LaunchFilesTest(unittest.TestCase):
     def test_30_bag_playback_launch(self):
         bag = os.path.join(self.tmp, "factory.bag")
         write_sim_bag("factory", bag, camera_rate=5.0, duration=BAG_SECONDS)
-        status = TopicLog("/tag_amcl/status", LocalizationStatus)
-        poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
-        truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        status, poses, truth = localization_logs()
         log_path = os.path.join(self.tmp, "bag_playback.log")
         launch, log = roslaunch("bag_playback.launch", [
             "bag:=factory.bag", "map_file:=" + os.path.join(self.root, "maps", "factory.yaml"),
@@ -214,9 +210,7 @@ class LaunchFilesTest(unittest.TestCase):
         sim = NodeProcess("tag_amcl_sim", {"scenario": os.path.join(self.root, "scenarios", "factory.yaml"),
                                            "omnicam": False},
                           executable=node_executable("tag_amcl_sim_node"), log_dir=self.tmp)
-        status = TopicLog("/tag_amcl/status", LocalizationStatus)
-        poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
-        truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        status, poses, truth = localization_logs()
         log_path = os.path.join(self.tmp, "robotino_sim.log")
         launch, log = roslaunch("robotino.launch", [
             "map_file:=" + os.path.join(self.root, "maps", "factory.yaml"),

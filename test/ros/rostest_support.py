@@ -111,6 +111,15 @@ def wait_until(condition, timeout, period=0.005):
         time.sleep(period)
 
 
+def localization_logs(truth_queue_size=5000):
+    """TopicLogs of tag_amcl_node's /tag_amcl/status and /amcl_pose and of the
+    simulator's /ground_truth: (status, poses, truth)."""
+    from nav_msgs.msg import Odometry
+    from tag_amcl.msg import LocalizationStatus
+    return (TopicLog("/tag_amcl/status", LocalizationStatus), TopicLog("/amcl_pose", PoseWithCovarianceStamped),
+            TopicLog("/ground_truth", Odometry, queue_size=truth_queue_size))
+
+
 def wait_for_pose_until(pose_log, end, timeout=10.0, period=0.005):
     """Waits until the last message of pose_log is stamped `end` (s) or later; whether it came."""
     return wait_until(lambda: pose_log.last() is not None and pose_log.last().header.stamp.to_sec() >= end,

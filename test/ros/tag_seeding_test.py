@@ -24,10 +24,9 @@ import unittest
 import rospy
 import rostest
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus, TagDetectionArray
 
-from rostest_support import (SCENARIO_START_TIME, TopicLog, play_bag, pose_error,
+from rostest_support import (SCENARIO_START_TIME, TopicLog, localization_logs, play_bag, pose_error,
                              subscriber_count, truth_at, wait_until, write_sim_bag)
 
 BAG_SECONDS = 12.0
@@ -46,9 +45,7 @@ class TagSeedingTest(unittest.TestCase):
         cls.tmp = tempfile.mkdtemp(prefix="tag_seeding_")
         cls.bag = os.path.join(cls.tmp, "factory.bag")
         write_sim_bag("factory", cls.bag, CAMERA_RATE, duration=BAG_SECONDS)
-        cls.status = TopicLog("/tag_amcl/status", LocalizationStatus)
-        cls.poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
-        cls.truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        cls.status, cls.poses, cls.truth = localization_logs()
         cls.detections = TopicLog("/tag_localizer/detections", TagDetectionArray)
         cls.wrong = TopicLog("/tag_localizer_wrong/detections", TagDetectionArray)
         cls.seeds_wrong = TopicLog("/tag_seed_wrong_map", PoseWithCovarianceStamped)

@@ -28,12 +28,11 @@ import unittest
 import rospy
 import rostest
 import yaml
-from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus
 
-from rostest_support import (NodeProcess, TopicLog, angle_diff, node_executable, package_source_dir, play_bag,
-                             pose_error, truth_at, wait_for_amcl_and_tag_localizer, wait_for_pose_until, yaw_of)
+from rostest_support import (NodeProcess, angle_diff, localization_logs, node_executable, package_source_dir,
+                             play_bag, pose_error, truth_at, wait_for_amcl_and_tag_localizer,
+                             wait_for_pose_until, yaw_of)
 
 SEEDS = (1, 2)
 CAMERA_RATE = 5.0
@@ -73,9 +72,7 @@ class TrapTest(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("trap_test")
         cls.tmp = tempfile.mkdtemp(prefix="trap_")
-        cls.status = TopicLog("/tag_amcl/status", LocalizationStatus)
-        cls.poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
-        cls.truth = TopicLog("/ground_truth", Odometry, queue_size=10000)
+        cls.status, cls.poses, cls.truth = localization_logs(truth_queue_size=10000)
         cls.results = {}
         root = package_source_dir()
         node_params = load_yaml("config", "robotino.yaml")
