@@ -88,11 +88,7 @@ constexpr size_t kSamples = 20000;
 
 testing::SampleStats MoveMany(const MotionModelParams& p, bool corrected, const Pose2& start,
                               const Pose2& odom_before, const Pose2& odom_now, uint64_t seed = 3) {
-  DifferentialMotionModel model(p, corrected);
-  Rng rng(seed);
-  ParticleSet set = ParticlesAt(start, kSamples);
-  model.apply(odom_before, odom_now, &set, &rng);
-  return ComputeSampleStats(set);
+  return testing::MoveSamples<DifferentialMotionModel>(p, corrected, start, odom_before, odom_now, seed, kSamples);
 }
 
 TEST(DifferentialMotionModel, CorrectedUsesTheSquareRootOfTheVariance) {
@@ -149,15 +145,8 @@ TEST(DifferentialMotionModel, BackwardsIsNotAHalfTurnForTheNoise) {
 
 TEST(DifferentialMotionModel, SpreadGrowsWithAlpha) {
   const Pose2 odom_now = Pose2(0.5, 0.5, 0.2) * Pose2(1.0, 0.3, 0.6);
-  double last_xy = 0.0, last_yaw = 0.0;
-  for (double a : {0.005, 0.02, 0.08, 0.3}) {
-    const auto s = MoveMany(Alphas(a, a, a, a), true, Pose2(1, 1, 0), Pose2(0.5, 0.5, 0.2), odom_now);
-    const double xy = std::hypot(s.sd_x, s.sd_y);
-    EXPECT_GT(xy, last_xy * 1.5) << "alpha " << a;
-    EXPECT_GT(s.sd_yaw, last_yaw * 1.5) << "alpha " << a;
-    last_xy = xy;
-    last_yaw = s.sd_yaw;
-  }
+  testing::ExpectSpreadGrowsWithAlpha(
+      [&](double a) { return MoveMany(Alphas(a, a, a, a), true, Pose2(1, 1, 0), Pose2(0.5, 0.5, 0.2), odom_now); });
 }
 
 TEST(DifferentialMotionModel, NoisyMeanFollowsTheOdometry) {

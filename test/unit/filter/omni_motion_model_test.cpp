@@ -60,11 +60,7 @@ constexpr size_t kSamples = 20000;
 
 testing::SampleStats MoveMany(const MotionModelParams& p, bool corrected, const Pose2& odom_now,
                               const Pose2& start = Pose2()) {
-  OmniMotionModel model(p, corrected);
-  Rng rng(5);
-  ParticleSet set = ParticlesAt(start, kSamples);
-  model.apply(Pose2(), odom_now, &set, &rng);
-  return ComputeSampleStats(set);
+  return testing::MoveSamples<OmniMotionModel>(p, corrected, start, Pose2(), odom_now, 5, kSamples);
 }
 
 TEST(OmniMotionModel, TranslationNoiseCorrectedVersusLegacy) {
@@ -95,15 +91,8 @@ TEST(OmniMotionModel, RotationNoiseFromTranslation) {
 }
 
 TEST(OmniMotionModel, SpreadGrowsWithAlpha) {
-  double last_xy = 0.0, last_yaw = 0.0;
-  for (double a : {0.005, 0.02, 0.08, 0.3}) {
-    const auto s = MoveMany(Alphas(a, a, a, a, a), true, Pose2(0.6, -0.4, 0.7), Pose2(1, 1, 1));
-    const double xy = std::hypot(s.sd_x, s.sd_y);
-    EXPECT_GT(xy, last_xy * 1.5) << "alpha " << a;
-    EXPECT_GT(s.sd_yaw, last_yaw * 1.5) << "alpha " << a;
-    last_xy = xy;
-    last_yaw = s.sd_yaw;
-  }
+  testing::ExpectSpreadGrowsWithAlpha(
+      [](double a) { return MoveMany(Alphas(a, a, a, a, a), true, Pose2(0.6, -0.4, 0.7), Pose2(1, 1, 1)); });
 }
 
 TEST(OmniMotionModel, NoisyMeanFollowsTheOdometry) {
