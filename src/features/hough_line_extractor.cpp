@@ -42,14 +42,11 @@ TAG_AMCL_AVX2_CLONES void RhoBins(const double* __restrict cos_k, const double* 
 std::vector<std::string> ValidateHoughLineExtractorParams(const HoughLineExtractorParams& p,
                                                           const std::string& prefix) {
   std::vector<std::string> errors;
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0)) errors.push_back(prefix + name + " (" + FormatNumber(v) + ") must be > 0");
-  };
-  positive("angle_resolution", p.angle_resolution);
-  positive("rho_resolution", p.rho_resolution);
-  positive("inlier_distance", p.inlier_distance);
-  positive("split_gap_min", p.split_gap_min);
-  positive("split_gap_samples", p.split_gap_samples);
+  RequirePositive(prefix, "angle_resolution", p.angle_resolution, &errors);
+  RequirePositive(prefix, "rho_resolution", p.rho_resolution, &errors);
+  RequirePositive(prefix, "inlier_distance", p.inlier_distance, &errors);
+  RequirePositive(prefix, "split_gap_min", p.split_gap_min, &errors);
+  RequirePositive(prefix, "split_gap_samples", p.split_gap_samples, &errors);
   if (!(p.angle_resolution <= 0.2)) {
     errors.push_back(prefix + "angle_resolution (" + FormatNumber(p.angle_resolution) + ") must be <= 0.2 rad");
   }

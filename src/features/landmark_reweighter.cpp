@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tag_amcl/common/format_number.h"
+#include "tag_amcl/common/validation.h"
 #include "tag_amcl/features/point_landmark.h"
 #include "tag_amcl/filter/pose_estimate.h"
 
@@ -32,17 +33,11 @@ std::vector<std::string> ValidateLandmarkReweighterParams(const LandmarkReweight
   for (const std::string& e : ValidateMainDirectionParams(p.main_direction, "main_direction.")) {
     errors.push_back(e);
   }
-  auto at_least_zero = [&](const char* name, double v) {
-    if (!(v >= 0.0)) errors.push_back(std::string(name) + " (" + FormatNumber(v) + ") must be >= 0");
-  };
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0)) errors.push_back(std::string(name) + " (" + FormatNumber(v) + ") must be > 0");
-  };
-  at_least_zero("max_frame_age", p.max_frame_age);
-  at_least_zero("heading_sigma", p.heading_sigma);
-  positive("heading_max_sigma_xy", p.heading_max_sigma_xy);
-  positive("heading_max_sigma_yaw", p.heading_max_sigma_yaw);
-  positive("heading_gate", p.heading_gate);
+  RequireAtLeastZero("", "max_frame_age", p.max_frame_age, &errors);
+  RequireAtLeastZero("", "heading_sigma", p.heading_sigma, &errors);
+  RequirePositive("", "heading_max_sigma_xy", p.heading_max_sigma_xy, &errors);
+  RequirePositive("", "heading_max_sigma_yaw", p.heading_max_sigma_yaw, &errors);
+  RequirePositive("", "heading_gate", p.heading_gate, &errors);
   if (p.heading_gate > 0.0 && !(p.heading_gate <= p.main_direction.max_offset)) {
     errors.push_back("heading_gate (" + FormatNumber(p.heading_gate) + ") must be <= main_direction.max_offset (" +
                      FormatNumber(p.main_direction.max_offset) + ")");

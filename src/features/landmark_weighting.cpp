@@ -155,13 +155,10 @@ TAG_AMCL_AVX2_CLONES void TurnInformation(const double* __restrict c, const doub
 std::vector<std::string> ValidateLandmarkWeightingParams(const LandmarkWeightingParams& p,
                                                          const std::string& prefix) {
   std::vector<std::string> errors;
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0)) errors.push_back(prefix + name + " (" + FormatNumber(v) + ") must be > 0");
-  };
-  positive("sigma_alpha", p.sigma_alpha);
-  positive("sigma_c", p.sigma_c);
-  positive("sigma_point", p.sigma_point);
-  positive("gate_chi2", p.gate_chi2);
+  RequirePositive(prefix, "sigma_alpha", p.sigma_alpha, &errors);
+  RequirePositive(prefix, "sigma_c", p.sigma_c, &errors);
+  RequirePositive(prefix, "sigma_point", p.sigma_point, &errors);
+  RequirePositive(prefix, "gate_chi2", p.gate_chi2, &errors);
   if (!(p.line_weight >= 0.0)) errors.push_back(prefix + "line_weight (" + FormatNumber(p.line_weight) + ") must be >= 0");
   if (!(p.point_weight >= 0.0)) {
     errors.push_back(prefix + "point_weight (" + FormatNumber(p.point_weight) + ") must be >= 0");

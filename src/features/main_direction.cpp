@@ -22,13 +22,10 @@ double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
 
 std::vector<std::string> ValidateMainDirectionParams(const MainDirectionParams& p, const std::string& prefix) {
   std::vector<std::string> errors;
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0)) errors.push_back(prefix + name + " (" + FormatNumber(v) + ") must be > 0");
-  };
-  positive("period", p.period);
-  positive("bin_size", p.bin_size);
-  positive("smoothing_sigma", p.smoothing_sigma);
-  positive("max_offset", p.max_offset);
+  RequirePositive(prefix, "period", p.period, &errors);
+  RequirePositive(prefix, "bin_size", p.bin_size, &errors);
+  RequirePositive(prefix, "smoothing_sigma", p.smoothing_sigma, &errors);
+  RequirePositive(prefix, "max_offset", p.max_offset, &errors);
   if (p.period > 0.0 && !(p.period <= 2.0 * M_PI)) {
     errors.push_back(prefix + "period (" + FormatNumber(p.period) + ") must be <= 2 pi");
   }

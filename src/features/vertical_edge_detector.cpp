@@ -14,11 +14,8 @@ namespace tag_amcl {
 std::vector<std::string> ValidateVerticalEdgeDetectorParams(const VerticalEdgeDetectorParams& p,
                                                             const std::string& prefix) {
   std::vector<std::string> errors;
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0)) errors.push_back(prefix + name + " (" + FormatNumber(v) + ") must be > 0");
-  };
-  positive("azimuth_resolution", p.azimuth_resolution);
-  positive("gradient_threshold", p.gradient_threshold);
+  RequirePositive(prefix, "azimuth_resolution", p.azimuth_resolution, &errors);
+  RequirePositive(prefix, "gradient_threshold", p.gradient_threshold, &errors);
   if (!(p.annulus_margin >= 0.0)) {
     errors.push_back(prefix + "annulus_margin (" + FormatNumber(p.annulus_margin) + ") must be >= 0");
   }
