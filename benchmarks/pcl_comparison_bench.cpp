@@ -901,11 +901,4 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace tag_amcl
 
-int main(int argc, char** argv) {
-  try {
-    return tag_amcl::Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pcl_comparison_bench: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return tag_amcl::bench::RunReportingErrors("pcl_comparison_bench", tag_amcl::Main, argc, argv); }

@@ -239,11 +239,4 @@ int Main(int argc, char** argv) {
 }  // namespace bench
 }  // namespace tag_amcl
 
-int main(int argc, char** argv) {
-  try {
-    return tag_amcl::bench::Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "tag_detection_bench: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return tag_amcl::bench::RunReportingErrors("tag_detection_bench", tag_amcl::bench::Main, argc, argv); }
