@@ -6,7 +6,9 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <string>
 
 #include "tag_amcl/map/occupancy_map.h"
@@ -28,6 +30,26 @@ inline std::string PackageDirOfExecutable() {
   if (!realpath((path + "/src/tag_amcl/package.xml").c_str(), resolved)) return ".";
   const std::string package_xml(resolved);
   return package_xml.substr(0, package_xml.find_last_of('/'));
+}
+
+// The mean of the centres of the map's free cells in *cx, *cy (0, 0 when
+// none is free); returns how many are free.
+inline size_t FreeCellCentroid(const OccupancyMap& map, double* cx, double* cy) {
+  double sum_x = 0.0, sum_y = 0.0;
+  size_t n = 0;
+  for (int j = 0; j < map.height(); ++j) {
+    for (int i = 0; i < map.width(); ++i) {
+      if (!map.isFree(i, j)) continue;
+      double wx, wy;
+      map.cellCenter(i, j, &wx, &wy);
+      sum_x += wx;
+      sum_y += wy;
+      ++n;
+    }
+  }
+  *cx = sum_x / std::max<size_t>(n, 1);
+  *cy = sum_y / std::max<size_t>(n, 1);
+  return n;
 }
 
 // First occupied cell along the ray, by steps of a quarter cell; range_max

@@ -398,23 +398,18 @@ LocalizerParams ReferenceParams() {
 bool ChooseTruePose(Scene* scene) {
   const OccupancyMap& map = *scene->map;
   const LikelihoodField& field = *scene->field;
-  double cx = 0.0, cy = 0.0;
-  size_t n_free = 0;
+  double cx, cy;
+  const size_t n_free = bench::FreeCellCentroid(map, &cx, &cy);
   std::vector<std::pair<double, Pose2>> candidates;
   for (int j = 0; j < map.height(); ++j) {
     for (int i = 0; i < map.width(); ++i) {
       if (!map.isFree(i, j)) continue;
       double wx, wy;
       map.cellCenter(i, j, &wx, &wy);
-      cx += wx;
-      cy += wy;
-      ++n_free;
       if (field.distance(i, j) >= 0.6) candidates.push_back({0.0, Pose2(wx, wy, 0.3)});
     }
   }
   if (n_free == 0 || candidates.empty()) return false;
-  cx /= n_free;
-  cy /= n_free;
   for (auto& c : candidates) c.first = std::hypot(c.second.x - cx, c.second.y - cy);
   std::sort(candidates.begin(), candidates.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });

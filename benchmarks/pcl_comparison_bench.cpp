@@ -144,20 +144,8 @@ LaserScan SimulateS300(const OccupancyMap& map, const Pose2& base_in_map, Rng* r
 
 // A pose in free space, as central as possible, 0.6 m from obstacles.
 Pose2 CentralFreePose(const OccupancyMap& map, const LikelihoodField& field) {
-  double cx = 0.0, cy = 0.0;
-  size_t n = 0;
-  for (int j = 0; j < map.height(); ++j) {
-    for (int i = 0; i < map.width(); ++i) {
-      if (!map.isFree(i, j)) continue;
-      double wx, wy;
-      map.cellCenter(i, j, &wx, &wy);
-      cx += wx;
-      cy += wy;
-      ++n;
-    }
-  }
-  cx /= std::max<size_t>(n, 1);
-  cy /= std::max<size_t>(n, 1);
+  double cx, cy;
+  bench::FreeCellCentroid(map, &cx, &cy);
   Pose2 best(cx, cy, 0.3);
   double best_d = INFINITY;
   for (int j = 0; j < map.height(); ++j) {
