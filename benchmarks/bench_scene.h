@@ -11,7 +11,16 @@
 #include <cstddef>
 #include <string>
 
+#include "tag_amcl/camera/omni_camera_model.h"
+#include "tag_amcl/common/pose2.h"
+#include "tag_amcl/common/random.h"
+#include "tag_amcl/filter/laser_scan.h"
+#include "tag_amcl/map/map_loader.h"
 #include "tag_amcl/map/occupancy_map.h"
+#include "tag_amcl/sim/laser_simulator.h"
+#include "tag_amcl/sim/omni_camera_renderer.h"
+#include "tag_amcl/sim/scenario_loader.h"
+#include "tag_amcl/sim/world.h"
 
 namespace tag_amcl {
 namespace bench {
@@ -65,6 +74,42 @@ inline double CastRay(const OccupancyMap& map, double x, double y, double angle,
   }
   return range_max;
 }
+
+// The corridor scenario (<root>/scenarios/corridor.yaml): its world, laser
+// and omnicamera (the model, a renderer, the mount in base_link), from which
+// features_bench and pcl_comparison_bench simulate their inputs.
+struct CorridorRig {
+  explicit CorridorRig(const std::string& root)
+      : scenario(LoadScenario(root + "/scenarios/corridor.yaml")),
+        world(scenario.world, LoadMapFromYaml(scenario.world.map_yaml)),
+        laser(scenario.laser, world),
+        omni_model(scenario.omnicam.calibration),
+        renderer(scenario.omnicam.render, scenario.omnicam.calibration,
+                 scenario.omnicam.omnicam_in_base.toIsometry(), world),
+        omnicam_in_base(scenario.omnicam.omnicam_in_base.x, scenario.omnicam.omnicam_in_base.y,
+                        scenario.omnicam.omnicam_in_base.yaw) {}
+  CorridorRig(const CorridorRig&) = delete;  // the sensors refer to world
+  CorridorRig& operator=(const CorridorRig&) = delete;
+
+  // The laser's scan with base_link at `base_in_map` (its noise from rng).
+  LaserScan scanAt(const Pose2& base_in_map, Rng* rng) const {
+    LaserScan s;
+    laser.scan(base_in_map, rng, &s.ranges);
+    s.angle_min = scenario.laser.angle_min;
+    s.angle_increment = scenario.laser.angle_increment;
+    s.range_min = scenario.laser.range_min;
+    s.range_max = scenario.laser.range_max;
+    s.laser_in_base = laser.laserInBase();
+    return s;
+  }
+
+  const Scenario scenario;
+  const World world;
+  const LaserSimulator laser;
+  const OmniCameraModel omni_model;
+  OmniCameraRenderer renderer;
+  const Pose2 omnicam_in_base;
+};
 
 }  // namespace bench
 }  // namespace tag_amcl

@@ -90,14 +90,7 @@ int Main(int argc, char** argv) {
   }
   std::printf("features_bench on %s, single thread, %d repetitions\n", CpuModel().c_str(), reps);
 
-  const Scenario scenario = LoadScenario(root + "/scenarios/corridor.yaml");
-  const World world(scenario.world, LoadMapFromYaml(scenario.world.map_yaml));
-  const LaserSimulator laser(scenario.laser, world);
-  const OmniCameraModel omni_model(scenario.omnicam.calibration);
-  OmniCameraRenderer renderer(scenario.omnicam.render, scenario.omnicam.calibration,
-                              scenario.omnicam.omnicam_in_base.toIsometry(), world);
-  const Pose2 omnicam_in_base(scenario.omnicam.omnicam_in_base.x, scenario.omnicam.omnicam_in_base.y,
-                              scenario.omnicam.omnicam_in_base.yaw);
+  bench::CorridorRig rig(root);
 
   // Inputs along the corridor's driven part (rendered once, not timed).
   Rng rng(1);
@@ -107,20 +100,14 @@ int Main(int argc, char** argv) {
   std::vector<cv::Mat> images(n_inputs);
   for (int k = 0; k < n_inputs; ++k) {
     poses.emplace_back(10.0 + 0.9 * k, 1.0 + 0.2 * std::sin(k), 0.05 * std::cos(1.7 * k));
-    LaserScan& s = scans[k];
-    laser.scan(poses[k], &rng, &s.ranges);
-    s.angle_min = scenario.laser.angle_min;
-    s.angle_increment = scenario.laser.angle_increment;
-    s.range_min = scenario.laser.range_min;
-    s.range_max = scenario.laser.range_max;
-    s.laser_in_base = laser.laserInBase();
-    renderer.render(poses[k], &rng, &images[k]);
+    scans[k] = rig.scanAt(poses[k], &rng);
+    rig.renderer.render(poses[k], &rng, &images[k]);
   }
   std::printf("corridor world: scans of %zu beams, omnicamera %dx%d\n", scans[0].ranges.size(), images[0].cols,
               images[0].rows);
 
   LandmarkExtractorParams extractor_params;
-  LandmarkExtractor extractor(extractor_params, &omni_model, omnicam_in_base);
+  LandmarkExtractor extractor(extractor_params, &rig.omni_model, rig.omnicam_in_base);
   LinePointSet points;
   HoughLineExtractor lines_only(extractor_params.lines);
   std::vector<LineSegment> lines;
@@ -132,7 +119,7 @@ int Main(int argc, char** argv) {
          }));
   std::printf("%-44s %.1f\n", "  lines per scan", static_cast<double>(line_count) / reps);
 
-  VerticalEdgeDetector edges(extractor_params.edges, omni_model, omnicam_in_base);
+  VerticalEdgeDetector edges(extractor_params.edges, rig.omni_model, rig.omnicam_in_base);
   std::vector<VerticalEdgeBearing> bearings;
   int edge_count = 0;
   Report("edges: Sobel + radial Hough, one frame", Time(reps, [&](int k) {
@@ -152,10 +139,10 @@ int Main(int argc, char** argv) {
 
   // The corridor's feature map, with the world's vertical edges (door frames).
   std::vector<Eigen::Vector2d> vertical_edges;
-  for (const VerticalEdge& e : world.verticalEdges()) vertical_edges.emplace_back(e.x, e.y);
+  for (const VerticalEdge& e : rig.world.verticalEdges()) vertical_edges.emplace_back(e.x, e.y);
   FeatureMap map;
   Report("map: build the corridor feature map", Time(3, [&](int) {
-           map = BuildFeatureMap(world.map(), FeatureMapBuildParams{}, vertical_edges);
+           map = BuildFeatureMap(rig.world.map(), FeatureMapBuildParams{}, vertical_edges);
          }));
   std::printf("%-44s %zu lines, %zu points (with %zu world vertical edges given)\n", "  corridor feature map", map.lines().size(),
               map.points().size(), vertical_edges.size());
@@ -215,7 +202,7 @@ int Main(int argc, char** argv) {
   // pose as above (its spread below heading_max_sigma_*: the hint's
   // correlation runs). Odometry = the pose, frame and scan at one stamp.
   LandmarkReweighter plugin(LandmarkReweighterParams{}, std::make_shared<const FeatureMap>(map));
-  plugin.setOmniCamera(scenario.omnicam.calibration, omnicam_in_base);
+  plugin.setOmniCamera(rig.scenario.omnicam.calibration, rig.omnicam_in_base);
   std::vector<double> frame_ms, update_ms;
   int update_points = 0;
   for (int k = 0; k < reps; ++k) {

@@ -368,33 +368,19 @@ struct Drive {
 
 Drive MakeCorridorDrive(const std::string& root, int updates, bool frames) {
   Drive d;
-  const Scenario scenario = LoadScenario(root + "/scenarios/corridor.yaml");
-  const World world(scenario.world, LoadMapFromYaml(scenario.world.map_yaml));
-  const LaserSimulator laser(scenario.laser, world);
-  const OmniCameraModel omni_model(scenario.omnicam.calibration);
-  OmniCameraRenderer renderer(scenario.omnicam.render, scenario.omnicam.calibration,
-                              scenario.omnicam.omnicam_in_base.toIsometry(), world);
-  const Pose2 omnicam_in_base(scenario.omnicam.omnicam_in_base.x, scenario.omnicam.omnicam_in_base.y,
-                              scenario.omnicam.omnicam_in_base.yaw);
-  LandmarkExtractor extractor(LandmarkExtractorParams{}, &omni_model, omnicam_in_base);
-  for (const VerticalEdge& e : world.verticalEdges()) d.true_edges.emplace_back(e.x, e.y);
-  d.feature_map = BuildFeatureMap(world.map(), FeatureMapBuildParams{}, d.true_edges);
+  bench::CorridorRig rig(root);
+  LandmarkExtractor extractor(LandmarkExtractorParams{}, &rig.omni_model, rig.omnicam_in_base);
+  for (const VerticalEdge& e : rig.world.verticalEdges()) d.true_edges.emplace_back(e.x, e.y);
+  d.feature_map = BuildFeatureMap(rig.world.map(), FeatureMapBuildParams{}, d.true_edges);
   Rng rng(1);
   cv::Mat image;
   for (int k = 0; k < updates; ++k) {
     const double x = 10.0 + 0.1 * k;
     d.poses.emplace_back(x, 1.0 + 0.15 * std::sin(0.3 * k), 0.05 * std::cos(0.17 * k));
-    LaserScan s;
-    laser.scan(d.poses.back(), &rng, &s.ranges);
-    s.angle_min = scenario.laser.angle_min;
-    s.angle_increment = scenario.laser.angle_increment;
-    s.range_min = scenario.laser.range_min;
-    s.range_max = scenario.laser.range_max;
-    s.laser_in_base = laser.laserInBase();
-    d.scans.push_back(s);
+    d.scans.push_back(rig.scanAt(d.poses.back(), &rng));
     LandmarkObservation obs;
     if (frames) {
-      renderer.render(d.poses.back(), &rng, &image);
+      rig.renderer.render(d.poses.back(), &rng, &image);
       extractor.extract(d.scans.back(), &image, &obs);
     } else {
       extractor.extract(d.scans.back(), nullptr, &obs);
