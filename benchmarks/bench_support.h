@@ -46,18 +46,25 @@ inline Stats Summarize(std::vector<double> samples_ms) {
   return s;
 }
 
-// Median/p95 of `reps` calls of fn() after `warmup` untimed calls.
+// Median/p95 of `reps` calls fn(0 .. reps - 1) (the repetition's index)
+// after `warmup` untimed calls fn(0 .. warmup - 1).
 template <typename Fn>
-Stats TimeIt(int reps, int warmup, Fn&& fn) {
-  for (int r = 0; r < warmup; ++r) fn();
+Stats TimeIndexed(int reps, int warmup, Fn&& fn) {
+  for (int r = 0; r < warmup; ++r) fn(r);
   std::vector<double> samples;
   samples.reserve(reps);
   for (int r = 0; r < reps; ++r) {
     const auto t0 = Clock::now();
-    fn();
+    fn(r);
     samples.push_back(MsSince(t0, Clock::now()));
   }
   return Summarize(samples);
+}
+
+// Median/p95 of `reps` calls of fn() after `warmup` untimed calls.
+template <typename Fn>
+Stats TimeIt(int reps, int warmup, Fn&& fn) {
+  return TimeIndexed(reps, warmup, [&](int) { fn(); });
 }
 
 inline std::string Trim(const std::string& s) {

@@ -55,15 +55,7 @@ using bench::MsSince;
 using bench::Stats;
 
 // Times `work(k)` for k = 0 .. reps - 1 (each call one repetition).
-Stats Time(int reps, const std::function<void(int)>& work) {
-  std::vector<double> ms;
-  for (int k = 0; k < reps; ++k) {
-    const auto t0 = Clock::now();
-    work(k);
-    ms.push_back(MsSince(t0, Clock::now()));
-  }
-  return bench::Summarize(ms);
-}
+Stats Time(int reps, const std::function<void(int)>& work) { return bench::TimeIndexed(reps, 0, work); }
 
 void Report(const char* name, const Stats& s, double goal_ms = -1.0) {
   std::printf("%-44s median %8.3f ms   p95 %8.3f ms", name, s.median, s.p95);

@@ -111,14 +111,7 @@ void Report(const std::string& section, const std::string& what, const std::stri
 }
 
 Stats Time(int reps, const std::function<void(int)>& work, int warmup = 1) {
-  for (int k = 0; k < warmup; ++k) work(k);
-  std::vector<double> ms;
-  for (int k = 0; k < reps; ++k) {
-    const auto t0 = Clock::now();
-    work(k);
-    ms.push_back(MsSince(t0, Clock::now()));
-  }
-  return bench::Summarize(ms);
+  return bench::TimeIndexed(reps, warmup, work);
 }
 
 // ---------------------------------------------------------------------------
