@@ -39,15 +39,6 @@ TAG_AMCL_FUZZ_TARGET(fuzz_compressed_image) {
   }
   if (gray.empty()) return 0;
   if (gray.cols != static_cast<int>(info_width) || gray.rows != static_cast<int>(info_height)) return 0;
-  const CameraCalibration calibration = fuzz::SimpleCalibration(gray.cols, gray.rows);
-  if (!ValidateCameraCalibration(calibration).empty()) return 0;
-  if (!localizer) {
-    localizer = std::make_unique<TagFrameLocalizer>(fuzz::FactoryTagMap(), fuzz::TagNodeParams().localizer,
-                                                    calibration);
-  } else if (localizer->calibration().width != gray.cols || localizer->calibration().height != gray.rows) {
-    localizer->setCalibration(calibration);
-  }
-  const TagFrameResult result = localizer->process(gray, fuzz::CameraOpticalInBase());
-  fuzz::Reached(result.tags.empty() ? "processed" : "tags");
+  fuzz::ProcessGrayFrame(gray, &localizer);
   return 0;
 }

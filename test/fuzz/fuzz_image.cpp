@@ -19,16 +19,7 @@ namespace {
 void Process(const cv::Mat& gray, unsigned info_width, unsigned info_height) {
   static std::unique_ptr<TagFrameLocalizer> localizer;
   if (gray.cols != static_cast<int>(info_width) || gray.rows != static_cast<int>(info_height)) return;
-  const CameraCalibration calibration = fuzz::SimpleCalibration(gray.cols, gray.rows);
-  if (!ValidateCameraCalibration(calibration).empty()) return;
-  if (!localizer) {
-    localizer = std::make_unique<TagFrameLocalizer>(fuzz::FactoryTagMap(), fuzz::TagNodeParams().localizer,
-                                                    calibration);
-  } else if (localizer->calibration().width != gray.cols || localizer->calibration().height != gray.rows) {
-    localizer->setCalibration(calibration);
-  }
-  const TagFrameResult result = localizer->process(gray, fuzz::CameraOpticalInBase());
-  fuzz::Reached(result.tags.empty() ? "processed" : "tags");
+  fuzz::ProcessGrayFrame(gray, &localizer);
 }
 }  // namespace
 

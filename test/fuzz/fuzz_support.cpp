@@ -135,6 +135,18 @@ CameraCalibration SimpleCalibration(int width, int height) {
   return c;
 }
 
+void ProcessGrayFrame(const cv::Mat& gray, std::unique_ptr<TagFrameLocalizer>* localizer) {
+  const CameraCalibration calibration = SimpleCalibration(gray.cols, gray.rows);
+  if (!ValidateCameraCalibration(calibration).empty()) return;
+  if (!*localizer) {
+    *localizer = std::make_unique<TagFrameLocalizer>(FactoryTagMap(), TagNodeParams().localizer, calibration);
+  } else if ((*localizer)->calibration().width != gray.cols || (*localizer)->calibration().height != gray.rows) {
+    (*localizer)->setCalibration(calibration);
+  }
+  const TagFrameResult result = (*localizer)->process(gray, CameraOpticalInBase());
+  Reached(result.tags.empty() ? "processed" : "tags");
+}
+
 }  // namespace fuzz
 }  // namespace tag_amcl
 

@@ -127,6 +127,13 @@ Eigen::Isometry3d CameraOpticalInBase();
 // A pinhole calibration of width x height (fx = fy = 0.75 width, centred, no distortion).
 CameraCalibration SimpleCalibration(int width, int height);
 
+// `gray` through TagFrameLocalizer::process as tag_localizer_node's
+// processFrame takes a frame of the camera_info size: with a
+// SimpleCalibration of its size (nothing when that is invalid), *localizer
+// created on the first frame and recalibrated when the size changes;
+// Reached("processed"), or "tags" when it found some.
+void ProcessGrayFrame(const cv::Mat& gray, std::unique_ptr<TagFrameLocalizer>* localizer);
+
 }  // namespace fuzz
 }  // namespace tag_amcl
 
