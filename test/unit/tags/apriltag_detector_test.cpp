@@ -179,24 +179,19 @@ TEST(AprilTagDetectorTest, HammingFilter) {
   const cv::Mat clean = testing::DrawTag("tag36h11", 5, 12);
   const cv::Mat one_bit = testing::DrawTag("tag36h11", 5, 12, {{4, 4}});
   const cv::Mat two_bits = testing::DrawTag("tag36h11", 5, 12, {{4, 4}, {6, 3}});
-  AprilTagDetectorParams params;
-  params.max_hamming = 0;
-  AprilTagDetector exact(params);
-  ASSERT_EQ(exact.detect(clean).size(), 1u);
-  EXPECT_EQ(exact.detect(clean)[0].id, 5);
-  EXPECT_TRUE(exact.detect(one_bit).empty());
-  params.max_hamming = 1;
-  AprilTagDetector one(params);
-  const auto found = one.detect(one_bit);
-  ASSERT_EQ(found.size(), 1u);
-  EXPECT_EQ(found[0].id, 5);
-  EXPECT_EQ(found[0].hamming, 1);
-  EXPECT_TRUE(one.detect(two_bits).empty());
-  params.max_hamming = 2;
-  AprilTagDetector two(params);
-  const auto found2 = two.detect(two_bits);
-  ASSERT_EQ(found2.size(), 1u);
-  EXPECT_EQ(found2[0].hamming, 2);
+  const cv::Mat flipped[] = {clean, one_bit, two_bits};  // [k]: k bits flipped
+  for (int max_hamming = 0; max_hamming <= 2; ++max_hamming) {
+    AprilTagDetectorParams params;
+    params.max_hamming = max_hamming;
+    AprilTagDetector detector(params);
+    // Found with max_hamming flipped bits, and that many reported...
+    const auto found = detector.detect(flipped[max_hamming]);
+    ASSERT_EQ(found.size(), 1u) << "max_hamming " << max_hamming;
+    EXPECT_EQ(found[0].id, 5) << "max_hamming " << max_hamming;
+    EXPECT_EQ(found[0].hamming, max_hamming);
+    // ... but not with one more.
+    if (max_hamming < 2) EXPECT_TRUE(detector.detect(flipped[max_hamming + 1]).empty()) << "max_hamming " << max_hamming;
+  }
 }
 
 // Detections below min_decision_margin are dropped, the others kept.
