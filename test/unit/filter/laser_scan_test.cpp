@@ -27,6 +27,11 @@ class SelectBeamsTest : public ::testing::Test {
     return static_cast<int>(std::lround((beams_.bearing[m] - scan_.angle_min - scan_.laser_in_base.yaw) /
                                         scan_.angle_increment));
   }
+  // The selected beams are exactly `ranges`, in order.
+  void expectRanges(const std::vector<float>& ranges) const {
+    ASSERT_EQ(beams_.size(), ranges.size());
+    for (size_t m = 0; m < ranges.size(); ++m) EXPECT_FLOAT_EQ(beams_.range[m], ranges[m]) << "beam " << m;
+  }
   LaserScan scan_;
   BeamSelectionParams params_;
   SelectedBeams beams_;
@@ -59,11 +64,8 @@ TEST_F(SelectBeamsTest, InvalidReadingsAreDroppedBeforeDecimation) {
   scan_.ranges = {kNaN, 1.0f, -1.0f, 2.0f, 3.0f, 0.05f, 11.0f, 4.0f, -kInf, 5.0f};
   params_.max_beams = 3;
   EXPECT_EQ(select(), 5);
-  ASSERT_EQ(beams_.size(), 3u);
   // Evenly over the 5 valid ones, both ends included: valid positions 0, 2, 4.
-  EXPECT_FLOAT_EQ(beams_.range[0], 1.0f);
-  EXPECT_FLOAT_EQ(beams_.range[1], 3.0f);
-  EXPECT_FLOAT_EQ(beams_.range[2], 5.0f);
+  ASSERT_NO_FATAL_FAILURE(expectRanges({1.0f, 3.0f, 5.0f}));
   EXPECT_EQ(sourceIndex(0), 1);
   EXPECT_EQ(sourceIndex(1), 4);
   EXPECT_EQ(sourceIndex(2), 9);
@@ -84,19 +86,14 @@ TEST_F(SelectBeamsTest, DropsNegativeTooShortTooLongAndNonFinite) {
   scan_.ranges = {-0.5f, 0.0f, 0.09f, 0.1f, 9.99f, 10.01f, kInf, -kInf, kNaN};
   params_.max_beams = 100;
   EXPECT_EQ(select(), 2);
-  ASSERT_EQ(beams_.size(), 2u);
-  EXPECT_FLOAT_EQ(beams_.range[0], 0.1f);  // range_min itself is valid
-  EXPECT_FLOAT_EQ(beams_.range[1], 9.99f);
+  ASSERT_NO_FATAL_FAILURE(expectRanges({0.1f, 9.99f}));  // range_min itself is valid
 }
 
 TEST_F(SelectBeamsTest, MaxBeamsAboveValidCountKeepsAllInOrder) {
   scan_.ranges = {1.0f, 2.0f, kNaN, 4.0f};
   params_.max_beams = 30;
   EXPECT_EQ(select(), 3);
-  ASSERT_EQ(beams_.size(), 3u);
-  EXPECT_FLOAT_EQ(beams_.range[0], 1.0f);
-  EXPECT_FLOAT_EQ(beams_.range[1], 2.0f);
-  EXPECT_FLOAT_EQ(beams_.range[2], 4.0f);
+  ASSERT_NO_FATAL_FAILURE(expectRanges({1.0f, 2.0f, 4.0f}));
   EXPECT_EQ(sourceIndex(2), 3);
 }
 
@@ -104,8 +101,7 @@ TEST_F(SelectBeamsTest, OneBeamTakesTheMiddleValidReading) {
   scan_.ranges = {1.0f, 2.0f, 3.0f, 4.0f, 5.0f};
   params_.max_beams = 1;
   EXPECT_EQ(select(), 5);
-  ASSERT_EQ(beams_.size(), 1u);
-  EXPECT_FLOAT_EQ(beams_.range[0], 3.0f);
+  ASSERT_NO_FATAL_FAILURE(expectRanges({3.0f}));
 }
 
 TEST_F(SelectBeamsTest, ReadingsAtRangeMaxOnlyWithKeepMaxRange) {
