@@ -23,6 +23,7 @@
 #include "tag_amcl/filter/localizer.h"
 #include "testing/pose_matchers.h"
 #include "testing/scan_simulator.h"
+#include "testing/validation_cases.h"
 #include "testing/worlds.h"
 
 namespace tag_amcl {
@@ -94,11 +95,7 @@ TEST(ValidateKidnapMonitorParams, DefaultsAreValid) {
 }
 
 TEST(ValidateKidnapMonitorParams, MessagesNameTheParameterAndTheValue) {
-  struct Case {
-    const char* text;
-    void (*mutate)(KidnapMonitorParams*);
-  };
-  const Case cases[] = {
+  const std::vector<testing::ValidationCase<KidnapMonitorParams>> cases = {
       {"kidnap_persistence (0) must be >= 1", [](KidnapMonitorParams* p) { p->persistence = 0; }},
       {"kidnapped_sigma_xy (0) must be > 0 m", [](KidnapMonitorParams* p) { p->kidnapped_sigma_xy = 0; }},
       {"kidnapped_sigma_xy (nan)", [](KidnapMonitorParams* p) { p->kidnapped_sigma_xy = NAN; }},
@@ -117,13 +114,7 @@ TEST(ValidateKidnapMonitorParams, MessagesNameTheParameterAndTheValue) {
       {"kidnap_fallback_timeout must be finite", [](KidnapMonitorParams* p) { p->kidnap_fallback_timeout = INFINITY; }},
       {"kidnap_fallback_timeout must be finite", [](KidnapMonitorParams* p) { p->kidnap_fallback_timeout = NAN; }},
   };
-  for (const Case& c : cases) {
-    KidnapMonitorParams p;
-    c.mutate(&p);
-    const auto errors = ValidateKidnapMonitorParams(p);
-    EXPECT_TRUE(HasError(errors, c.text)) << c.text << (errors.empty() ? ": no error" : ": " + errors[0]);
-    EXPECT_EQ(errors.size(), 1u) << c.text;
-  }
+  testing::ExpectEveryCaseReported(cases, [](const KidnapMonitorParams& p) { return ValidateKidnapMonitorParams(p); }, true);
 }
 
 TEST(ValidateKidnapMonitorParams, LocalizerRefusesThem) {

@@ -64,11 +64,7 @@ struct Snapshot {
 TEST(TagSeedParams, DefaultsAreValid) { EXPECT_TRUE(ValidateTagSeedParams(TagSeedParams()).empty()); }
 
 TEST(TagSeedParams, MessagesNameTheFieldAndTheValue) {
-  struct Case {
-    const char* text;
-    void (*mutate)(TagSeedParams*);
-  };
-  const Case cases[] = {
+  const std::vector<testing::ValidationCase<TagSeedParams>> cases = {
       {"seed_particles (0) must be >= 1", [](TagSeedParams* p) { p->seed_particles = 0; }},
       {"seed_min_sigma_xy (-0.1) must be >= 0 m", [](TagSeedParams* p) { p->seed_min_sigma_xy = -0.1; }},
       {"seed_min_sigma_xy (nan)", [](TagSeedParams* p) { p->seed_min_sigma_xy = NAN; }},
@@ -77,12 +73,7 @@ TEST(TagSeedParams, MessagesNameTheFieldAndTheValue) {
       {"seed_consistency_chi2 (0) must be > 0", [](TagSeedParams* p) { p->seed_consistency_chi2 = 0; }},
       {"seed_consistency_chi2 (nan)", [](TagSeedParams* p) { p->seed_consistency_chi2 = NAN; }},
   };
-  for (const Case& c : cases) {
-    TagSeedParams p;
-    c.mutate(&p);
-    const auto errors = ValidateTagSeedParams(p);
-    EXPECT_TRUE(HasErrorNaming(errors, c.text)) << c.text << (errors.empty() ? ": no error" : ": " + errors[0]);
-  }
+  testing::ExpectEveryCaseReported(cases, [](const TagSeedParams& p) { return ValidateTagSeedParams(p); });
   // Zero floors are allowed (a seed trusted as given).
   TagSeedParams zero;
   zero.seed_min_sigma_xy = zero.seed_min_sigma_yaw = 0.0;

@@ -28,11 +28,7 @@ using testing::HasErrorNaming;
 TEST(ValidateLocalizerParams, DefaultsAreValid) { EXPECT_TRUE(ValidateLocalizerParams(LocalizerParams()).empty()); }
 
 TEST(ValidateLocalizerParams, MessagesNameTheParameter) {
-  struct Case {
-    const char* name;
-    void (*mutate)(LocalizerParams*);
-  };
-  const Case cases[] = {
+  const std::vector<testing::ValidationCase<LocalizerParams>> cases = {
       {"min_particles (800) must be <= max_particles (500)",
        [](LocalizerParams* p) { p->filter.min_particles = 800; p->filter.max_particles = 500; }},
       {"min_particles", [](LocalizerParams* p) { p->filter.min_particles = 0; }},
@@ -49,12 +45,7 @@ TEST(ValidateLocalizerParams, MessagesNameTheParameter) {
       {"converged_sigma_xy", [](LocalizerParams* p) { p->converged_sigma_xy = 0; }},
       {"converged_sigma_yaw", [](LocalizerParams* p) { p->converged_sigma_yaw = -1; }},
   };
-  for (const Case& c : cases) {
-    LocalizerParams p;
-    c.mutate(&p);
-    const auto errors = ValidateLocalizerParams(p);
-    EXPECT_TRUE(HasErrorNaming(errors, c.name)) << c.name << (errors.empty() ? ": no error" : ": " + errors[0]);
-  }
+  testing::ExpectEveryCaseReported(cases, [](const LocalizerParams& p) { return ValidateLocalizerParams(p); });
 }
 
 TEST(ValidateLocalizerParams, ReportsEveryProblemAtOnce) {

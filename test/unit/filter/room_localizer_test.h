@@ -1,8 +1,7 @@
 #pragma once
-// What localizer_test.cpp and localizer_seed_test.cpp share: the check that
-// a validation message names a parameter, and a fixture with a Localizer's
-// parameters in the 6 m x 4 m room (testing/worlds.h) and exact full-circle
-// scans of it (testing/scan_simulator.h).
+// What localizer_test.cpp and localizer_seed_test.cpp share: a fixture with
+// a Localizer's parameters in the 6 m x 4 m room (testing/worlds.h) and
+// exact full-circle scans of it (testing/scan_simulator.h).
 
 #include <gtest/gtest.h>
 
@@ -13,16 +12,11 @@
 
 #include "tag_amcl/filter/localizer.h"
 #include "testing/scan_simulator.h"
+#include "testing/validation_cases.h"
 #include "testing/worlds.h"
 
 namespace tag_amcl {
 namespace testing {
-
-inline bool HasErrorNaming(const std::vector<std::string>& errors, const std::string& name) {
-  for (const auto& e : errors)
-    if (e.find(name) != std::string::npos) return true;
-  return false;
-}
 
 class RoomLocalizerTest : public ::testing::Test {
  protected:

@@ -8,16 +8,11 @@
 #include "tag_amcl/filter/beam_model.h"
 #include "tag_amcl/filter/likelihood_field_model.h"
 #include "tag_amcl/filter/likelihood_field_prob_model.h"
+#include "testing/validation_cases.h"
 #include "testing/worlds.h"
 
 namespace tag_amcl {
 namespace {
-
-bool HasErrorNaming(const std::vector<std::string>& errors, const std::string& name) {
-  for (const auto& e : errors)
-    if (e.find(name) != std::string::npos) return true;
-  return false;
-}
 
 TEST(ParseLaserModelType, AmclNames) {
   LaserModelType t = LaserModelType::kBeam;
@@ -45,11 +40,7 @@ TEST(ValidateLaserModelParams, DefaultsAreValid) {
 }
 
 TEST(ValidateLaserModelParams, EachBadValueIsNamed) {
-  struct Case {
-    const char* name;
-    void (*mutate)(LaserModelParams*);
-  };
-  const Case cases[] = {
+  const std::vector<testing::ValidationCase<LaserModelParams>> cases = {
       {"laser_max_beams", [](LaserModelParams* p) { p->beams.max_beams = 0; }},
       {"laser_min_range", [](LaserModelParams* p) { p->beams.min_range = NAN; }},
       {"laser_max_range", [](LaserModelParams* p) { p->beams.max_range = INFINITY; }},
@@ -67,13 +58,7 @@ TEST(ValidateLaserModelParams, EachBadValueIsNamed) {
       {"beam_skip_threshold", [](LaserModelParams* p) { p->beam_skip_threshold = 1.2; }},
       {"beam_skip_error_threshold", [](LaserModelParams* p) { p->beam_skip_error_threshold = -0.2; }},
   };
-  for (const Case& c : cases) {
-    LaserModelParams p;
-    c.mutate(&p);
-    const auto errors = ValidateLaserModelParams(p);
-    EXPECT_FALSE(errors.empty()) << c.name;
-    EXPECT_TRUE(HasErrorNaming(errors, c.name)) << c.name << ": " << (errors.empty() ? "" : errors[0]);
-  }
+  testing::ExpectEveryCaseReported(cases, [](const LaserModelParams& p) { return ValidateLaserModelParams(p); });
 }
 
 TEST(ValidateLaserModelParams, NonPositiveRangeLimitsMeanUseTheSensors) {
