@@ -12,9 +12,7 @@ Never GLOBAL: the uniform fallback is off by default.
 """
 
 import math
-import os
 import shutil
-import tempfile
 import unittest
 
 import rospy
@@ -22,7 +20,7 @@ import rostest
 from tag_amcl.msg import LocalizationStatus
 
 from rostest_support import (SCENARIO_START_TIME, RosoutLog, assert_final_pose, localization_logs, play_bag,
-                             wait_for_amcl_and_tag_localizer, wait_for_pose_until, write_sim_bag)
+                             temp_dir_with_sim_bag, wait_for_amcl_and_tag_localizer, wait_for_pose_until)
 
 KIDNAP_TIME = SCENARIO_START_TIME + 21.0
 BAG_SECONDS = 50.0
@@ -38,9 +36,7 @@ class KidnapBlindTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("kidnap_blind_test")
-        cls.tmp = tempfile.mkdtemp(prefix="kidnap_blind_")
-        cls.bag = os.path.join(cls.tmp, "factory_kidnap_blind.bag")
-        write_sim_bag("factory_kidnap_blind", cls.bag, 5.0, duration=BAG_SECONDS)
+        cls.tmp, cls.bag = temp_dir_with_sim_bag("kidnap_blind_", "factory_kidnap_blind", 5.0, duration=BAG_SECONDS)
         cls.status, cls.poses, cls.truth = localization_logs()
         cls.rosout = RosoutLog()
         wait_for_amcl_and_tag_localizer(cls.status)

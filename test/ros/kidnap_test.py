@@ -13,9 +13,7 @@ from a bag written at test time (camera 10 Hz):
 """
 
 import math
-import os
 import shutil
-import tempfile
 import unittest
 
 import rospy
@@ -23,7 +21,8 @@ import rostest
 from tag_amcl.msg import LocalizationStatus, TagDetectionArray
 
 from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, assert_final_pose, localization_logs,
-                             play_bag, wait_for_amcl_and_tag_localizer, wait_for_pose_until, write_sim_bag)
+                             play_bag, temp_dir_with_sim_bag, wait_for_amcl_and_tag_localizer,
+                             wait_for_pose_until)
 
 KIDNAP_TIME = SCENARIO_START_TIME + 21.0
 BAG_SECONDS = 45.0
@@ -47,9 +46,7 @@ class KidnapTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("kidnap_test")
-        cls.tmp = tempfile.mkdtemp(prefix="kidnap_")
-        cls.bag = os.path.join(cls.tmp, "factory_kidnap.bag")
-        write_sim_bag("factory_kidnap", cls.bag, CAMERA_RATE)
+        cls.tmp, cls.bag = temp_dir_with_sim_bag("kidnap_", "factory_kidnap", CAMERA_RATE)
         cls.status, cls.poses, cls.truth = localization_logs()
         cls.detections = TopicLog("/tag_localizer/detections", TagDetectionArray)
         cls.rosout = RosoutLog()

@@ -713,6 +713,15 @@ def write_sim_bag(scenario, path, camera_rate, duration=None, timeout=300):
     subprocess.run(command, check=True, stdout=subprocess.DEVNULL, timeout=timeout)
 
 
+def temp_dir_with_sim_bag(prefix, scenario, camera_rate, duration=None):
+    """A new temporary directory (`prefix`) holding write_sim_bag's bag of
+    scenarios/<scenario>.yaml as <scenario>.bag: (directory, bag path)."""
+    directory = tempfile.mkdtemp(prefix=prefix)
+    bag = os.path.join(directory, scenario + ".bag")
+    write_sim_bag(scenario, bag, camera_rate, duration=duration)
+    return directory, bag
+
+
 def subscriber_count(topic, caller="/rostest_support"):
     import rosgraph
     _, subscribers, _ = rosgraph.Master(caller).getSystemState()

@@ -16,9 +16,7 @@ it with rosbag play --clock into the nodes of tag_seeding.test:
 """
 
 import math
-import os
 import shutil
-import tempfile
 import unittest
 
 import rospy
@@ -27,7 +25,7 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from tag_amcl.msg import LocalizationStatus, TagDetectionArray
 
 from rostest_support import (SCENARIO_START_TIME, TopicLog, localization_logs, play_bag, pose_error,
-                             subscriber_count, truth_at, wait_until, write_sim_bag)
+                             subscriber_count, temp_dir_with_sim_bag, truth_at, wait_until)
 
 BAG_SECONDS = 12.0
 CAMERA_RATE = 5.0
@@ -42,9 +40,7 @@ class TagSeedingTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("tag_seeding_test")
-        cls.tmp = tempfile.mkdtemp(prefix="tag_seeding_")
-        cls.bag = os.path.join(cls.tmp, "factory.bag")
-        write_sim_bag("factory", cls.bag, CAMERA_RATE, duration=BAG_SECONDS)
+        cls.tmp, cls.bag = temp_dir_with_sim_bag("tag_seeding_", "factory", CAMERA_RATE, duration=BAG_SECONDS)
         cls.status, cls.poses, cls.truth = localization_logs()
         cls.detections = TopicLog("/tag_localizer/detections", TagDetectionArray)
         cls.wrong = TopicLog("/tag_localizer_wrong/detections", TagDetectionArray)
