@@ -7,6 +7,17 @@
 #include <cmath>
 
 namespace tag_amcl {
+namespace {
+
+// The rotation by `yaw` about z.
+geometry_msgs::Quaternion YawQuaternionMsg(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(yaw / 2.0);
+  q.w = std::cos(yaw / 2.0);
+  return q;
+}
+
+}  // namespace
 
 Pose2 ToPose2(const geometry_msgs::Pose& pose) {
   return {pose.position.x, pose.position.y, tf2::getYaw(pose.orientation)};
@@ -20,8 +31,7 @@ geometry_msgs::Pose ToPoseMsg(const Pose2& pose) {
   geometry_msgs::Pose msg;
   msg.position.x = pose.x;
   msg.position.y = pose.y;
-  msg.orientation.z = std::sin(pose.yaw / 2.0);
-  msg.orientation.w = std::cos(pose.yaw / 2.0);
+  msg.orientation = YawQuaternionMsg(pose.yaw);
   return msg;
 }
 
@@ -29,8 +39,7 @@ geometry_msgs::Transform ToTransformMsg(const Pose2& pose) {
   geometry_msgs::Transform msg;
   msg.translation.x = pose.x;
   msg.translation.y = pose.y;
-  msg.rotation.z = std::sin(pose.yaw / 2.0);
-  msg.rotation.w = std::cos(pose.yaw / 2.0);
+  msg.rotation = YawQuaternionMsg(pose.yaw);
   return msg;
 }
 
