@@ -6,6 +6,23 @@
 #include "tag_amcl/common/format_number.h"
 
 namespace tag_amcl {
+namespace {
+
+// What the camera and the omnicamera (sensors.<name>) must both have, in
+// this order: a rate in (0, 120] Hz, a finite mount and a valid calibration
+// (its messages under sensors.<name>.calibration).
+void ValidateCameraBasics(const std::string& name, double rate, const Pose3& mount,
+                          const std::vector<std::string>& calibration_errors, std::vector<std::string>* errors) {
+  const std::string key = "sensors." + name;
+  if (!(rate > 0.0) || rate > 120.0) {
+    errors->push_back(key + ".rate (" + FormatNumber(rate) + ") must be in (0, 120] Hz");
+  }
+  if (!mount.isFinite()) errors->push_back(key + ".mount must be finite numbers");
+  for (const std::string& e : calibration_errors) errors->push_back(key + ".calibration: " + e);
+}
+
+}  // namespace
+
 RobotPath Scenario::makePath() const {
   if (path_is_velocity_script) return RobotPath::FromVelocityCommands(velocity_start, velocity_commands);
   return RobotPath::FromWaypoints(waypoints);
@@ -43,13 +60,8 @@ std::vector<std::string> ValidateScenario(const Scenario& s) {
   if (s.laser_enabled) append(ValidateLaserSimParams(s.laser));
   append(ValidateOdometrySimParams(s.odometry));
   if (s.camera.enabled) {
-    if (!(s.camera.rate > 0.0) || s.camera.rate > 120.0) {
-      errors.push_back("sensors.camera.rate (" + FormatNumber(s.camera.rate) + ") must be in (0, 120] Hz");
-    }
-    if (!s.camera.camera_in_base.isFinite()) errors.push_back("sensors.camera.mount must be finite numbers");
-    for (const std::string& e : ValidateCameraCalibration(s.camera.calibration)) {
-      errors.push_back("sensors.camera.calibration: " + e);
-    }
+    ValidateCameraBasics("camera", s.camera.rate, s.camera.camera_in_base,
+                         ValidateCameraCalibration(s.camera.calibration), &errors);
     append(ValidateCameraRenderParams(s.camera.render));
     const CameraSimParams& c = s.camera;
     if (!(c.latency >= 0.0 && c.latency <= 1.0)) {
@@ -71,13 +83,8 @@ std::vector<std::string> ValidateScenario(const Scenario& s) {
     }
   }
   if (s.omnicam.enabled) {
-    if (!(s.omnicam.rate > 0.0) || s.omnicam.rate > 120.0) {
-      errors.push_back("sensors.omnicam.rate (" + FormatNumber(s.omnicam.rate) + ") must be in (0, 120] Hz");
-    }
-    if (!s.omnicam.omnicam_in_base.isFinite()) errors.push_back("sensors.omnicam.mount must be finite numbers");
-    for (const std::string& e : ValidateOmniCameraCalibration(s.omnicam.calibration)) {
-      errors.push_back("sensors.omnicam.calibration: " + e);
-    }
+    ValidateCameraBasics("omnicam", s.omnicam.rate, s.omnicam.omnicam_in_base,
+                         ValidateOmniCameraCalibration(s.omnicam.calibration), &errors);
     append(ValidateOmniCameraRenderParams(s.omnicam.render));
     if (s.omnicam.omnicam_in_base.z >= s.world.wall_height) {
       errors.push_back("sensors.omnicam.mount z (" + FormatNumber(s.omnicam.omnicam_in_base.z) +
