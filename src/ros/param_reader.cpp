@@ -7,6 +7,32 @@
 #include <stdexcept>
 
 namespace tag_amcl {
+namespace {
+
+// The value `v` holds if it is a T.
+template <typename T>
+bool HeldValue(const ParamValue& v, T* value) {
+  const T* held = std::get_if<T>(&v);
+  if (held) *value = *held;
+  return held != nullptr;
+}
+
+// The spellings the YAML and the ROS reader accept besides the type itself,
+// so one file means the same to the node and to the offline tool: a whole
+// number written as a double for an int ("500.0"), 0 or 1 for a bool.
+bool IntFromDouble(double as_double, int* value) {
+  if (std::floor(as_double) != as_double) return false;
+  *value = static_cast<int>(as_double);
+  return true;
+}
+
+bool BoolFromInt(int as_int, bool* value) {
+  if (as_int != 0 && as_int != 1) return false;
+  *value = as_int == 1;
+  return true;
+}
+
+}  // namespace
 
 void ParamReader::typeError(const std::string& key, const char* type) {
   errors_.push_back(sourceOf(key) + ": '" + key + "' must be " + type);
@@ -62,33 +88,23 @@ std::string ParamValuesYaml(const std::string& title, const ParamValues& values)
 
 bool ValueParamReader::readDouble(const std::string& key, double* value) const {
   const ParamValue& v = values_in_.at(key);
-  if (const double* d = std::get_if<double>(&v)) {
-    *value = *d;
-    return true;
-  }
-  if (const int* i = std::get_if<int>(&v)) {
-    *value = *i;
-    return true;
-  }
-  return false;
+  if (HeldValue(v, value)) return true;
+  int as_int;  // an int where a double is asked for
+  if (!HeldValue(v, &as_int)) return false;
+  *value = as_int;
+  return true;
 }
 
 bool ValueParamReader::readInt(const std::string& key, int* value) const {
-  const int* i = std::get_if<int>(&values_in_.at(key));
-  if (i) *value = *i;
-  return i != nullptr;
+  return HeldValue(values_in_.at(key), value);
 }
 
 bool ValueParamReader::readBool(const std::string& key, bool* value) const {
-  const bool* b = std::get_if<bool>(&values_in_.at(key));
-  if (b) *value = *b;
-  return b != nullptr;
+  return HeldValue(values_in_.at(key), value);
 }
 
 bool ValueParamReader::readString(const std::string& key, std::string* value) const {
-  const std::string* text = std::get_if<std::string>(&values_in_.at(key));
-  if (text) *value = *text;
-  return text != nullptr;
+  return HeldValue(values_in_.at(key), value);
 }
 
 std::vector<std::string> ValueParamReader::allKeys() const {
@@ -137,9 +153,7 @@ bool YamlParamReader::readInt(const std::string& key, int* value) const {
   } catch (const YAML::Exception&) {
   }
   double as_double;
-  if (!readDouble(key, &as_double) || std::floor(as_double) != as_double) return false;
-  *value = static_cast<int>(as_double);
-  return true;
+  return readDouble(key, &as_double) && IntFromDouble(as_double, value);
 }
 
 bool YamlParamReader::readBool(const std::string& key, bool* value) const {
@@ -154,9 +168,7 @@ bool YamlParamReader::readBool(const std::string& key, bool* value) const {
   } catch (const YAML::Exception&) {
     return false;
   }
-  if (as_int != 0 && as_int != 1) return false;
-  *value = as_int == 1;
-  return true;
+  return BoolFromInt(as_int, value);
 }
 
 bool YamlParamReader::readString(const std::string& key, std::string* value) const {
@@ -186,21 +198,13 @@ bool RosParamReader::readDouble(const std::string& key, double* value) const {
 bool RosParamReader::readInt(const std::string& key, int* value) const {
   if (nh_.getParam(key, *value)) return true;
   double as_double;  // accept 500.0 for an integer, refuse 500.5
-  if (nh_.getParam(key, as_double) && std::floor(as_double) == as_double) {
-    *value = static_cast<int>(as_double);
-    return true;
-  }
-  return false;
+  return nh_.getParam(key, as_double) && IntFromDouble(as_double, value);
 }
 
 bool RosParamReader::readBool(const std::string& key, bool* value) const {
   if (nh_.getParam(key, *value)) return true;
   int as_int;
-  if (nh_.getParam(key, as_int) && (as_int == 0 || as_int == 1)) {
-    *value = as_int == 1;
-    return true;
-  }
-  return false;
+  return nh_.getParam(key, as_int) && BoolFromInt(as_int, value);
 }
 
 bool RosParamReader::readString(const std::string& key, std::string* value) const {
