@@ -19,6 +19,7 @@
 #include "tag_amcl/sim/omni_camera_renderer.h"
 #include "tag_amcl/sim/scenario_loader.h"
 #include "tag_amcl/sim/world.h"
+#include "testing/simulated_laser.h"
 
 namespace tag_amcl {
 namespace {
@@ -58,13 +59,7 @@ struct CorridorDrive {
     for (double x = 10.0; x <= 28.0 + 1e-9; x += 0.25) {
       Measured s;
       s.truth = Pose2(x, 1.0 + 0.2 * std::sin(0.8 * x), 0.08 * std::sin(0.5 * x));
-      LaserScan scan;
-      laser.scan(s.truth, &rng, &scan.ranges);
-      scan.angle_min = scenario.laser.angle_min;
-      scan.angle_increment = scenario.laser.angle_increment;
-      scan.range_min = scenario.laser.range_min;
-      scan.range_max = scenario.laser.range_max;
-      scan.laser_in_base = laser.laserInBase();
+      const LaserScan scan = testing::LaserScanFrom(laser, s.truth, &rng);
       cv::Mat image;
       renderer.render(s.truth, &rng, &image);
       LandmarkObservation observation;

@@ -25,6 +25,7 @@
 #include "tag_amcl/sim/omni_camera_renderer.h"
 #include "tag_amcl/sim/scenario_loader.h"
 #include "tag_amcl/sim/world.h"
+#include "testing/simulated_laser.h"
 
 namespace tag_amcl {
 namespace {
@@ -57,14 +58,8 @@ struct Corridor {
   }
 
   LaserScan scan(const Pose2& pose, double stamp) {
-    LaserScan s;
-    laser->scan(pose, &rng, &s.ranges);
+    LaserScan s = testing::LaserScanFrom(*laser, pose, &rng);
     s.stamp = stamp;
-    s.angle_min = scenario.laser.angle_min;
-    s.angle_increment = scenario.laser.angle_increment;
-    s.range_min = scenario.laser.range_min;
-    s.range_max = scenario.laser.range_max;
-    s.laser_in_base = laser->laserInBase();
     return s;
   }
 

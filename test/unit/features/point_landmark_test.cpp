@@ -14,6 +14,7 @@
 #include "omni_test_world.h"
 #include "tag_amcl/features/landmark_extractor.h"
 #include "tag_amcl/sim/laser_simulator.h"
+#include "testing/simulated_laser.h"
 
 namespace tag_amcl {
 namespace {
@@ -120,13 +121,7 @@ TEST(PointLandmarkTest, WithoutACameraOrAFrameOnlyLines) {
   const auto world = testing::PillarDoorWorld();
   LaserSimParams laser_params;
   const LaserSimulator laser(laser_params, *world);
-  LaserScan scan;
-  laser.scan(Pose2(2.5, 2.0, 0.3), nullptr, &scan.ranges);
-  scan.angle_min = laser_params.angle_min;
-  scan.angle_increment = laser_params.angle_increment;
-  scan.range_min = laser_params.range_min;
-  scan.range_max = laser_params.range_max;
-  scan.laser_in_base = laser.laserInBase();
+  const LaserScan scan = testing::LaserScanFrom(laser, Pose2(2.5, 2.0, 0.3), nullptr);
   LandmarkExtractor lines_only(LandmarkExtractorParams{});
   EXPECT_FALSE(lines_only.hasCamera());
   LandmarkObservation obs;
@@ -155,13 +150,7 @@ TEST(PointLandmarkTest, SimulatedScanAndImageGiveTheWorldsEdgesWithin2cm) {
   int matched = 0, total = 0;
   double worst = 0.0;
   for (const Pose2& base : {Pose2(2.5, 2.0, 0.3), Pose2(1.5, 1.2, 2.0), Pose2(3.2, 2.9, -1.2), Pose2(5.0, 3.0, 3.0)}) {
-    LaserScan scan;
-    laser.scan(base, &rng, &scan.ranges);
-    scan.angle_min = laser_params.angle_min;
-    scan.angle_increment = laser_params.angle_increment;
-    scan.range_min = laser_params.range_min;
-    scan.range_max = laser_params.range_max;
-    scan.laser_in_base = laser.laserInBase();
+    const LaserScan scan = testing::LaserScanFrom(laser, base, &rng);
     cv::Mat image;
     renderer.render(base, &rng, &image);
     LandmarkObservation obs;
