@@ -66,6 +66,11 @@ def maximum(values):
     return max(values) if values else None
 
 
+def median_slash_max(values, digits):
+    """'median / max' of values (report.fmt with `digits` decimals)."""
+    return "%s / %s" % (report.fmt(median(values), digits), report.fmt(maximum(values), digits))
+
+
 class Context:
     def __init__(self, args):
         self.args = args
@@ -255,22 +260,17 @@ def experiment_kidnap(ctx):
                ["detected (KIDNAPPED)", "%d/%d (%s)" % (len(detected), len(rows),
                                                         ", ".join("%s: %d" % kv for kv in sorted(by_reason.items())))],
                ["kidnap → KIDNAPPED, median / max (s)",
-                "%s / %s" % (report.fmt(median([e["detect_delay"] for e in detected]), 2),
-                             report.fmt(maximum([e["detect_delay"] for e in detected]), 2))],
+                median_slash_max([e["detect_delay"] for e in detected], 2)],
                ["KIDNAPPED → next tag seed (dual-tag sighting), median / max (s)",
-                "%s / %s" % (report.fmt(median([e["first_seed_delay"] for e in detected]), 2),
-                             report.fmt(maximum([e["first_seed_delay"] for e in detected]), 2))],
+                median_slash_max([e["first_seed_delay"] for e in detected], 2)],
                ["that tag seed → TRACKING, median / max (s)",
-                "%s / %s" % (report.fmt(median([e["track_after_seed"] for e in recovered]), 2),
-                             report.fmt(maximum([e["track_after_seed"] for e in recovered]), 2))],
+                median_slash_max([e["track_after_seed"] for e in recovered], 2)],
                ["kidnap → TRACKING, median / max (s)",
-                "%s / %s" % (report.fmt(median([e["recovery_delay"] for e in recovered]), 2),
-                             report.fmt(maximum([e["recovery_delay"] for e in recovered]), 2))],
+                median_slash_max([e["recovery_delay"] for e in recovered], 2)],
                ["recovered (TRACKING again)", "%d/%d" % (len(recovered), len(rows))],
                ["fell back to global localization", str(sum(1 for e in rows if e["fell_back"]))],
                ["error before the next kidnap / at the end, median / max (m)",
-                "%s / %s" % (report.fmt(median([e["end_err_xy"] for e in rows]), 3),
-                             report.fmt(maximum([e["end_err_xy"] for e in rows]), 3))],
+                median_slash_max([e["end_err_xy"] for e in rows], 3)],
                ["final error of each run, max (m / deg)",
                 "%s / %s" % (report.fmt(maximum([e["end_err_xy"] for e in final]), 3),
                              report.fmt(maximum([e["end_err_yaw_deg"] for e in final]), 2))]]
