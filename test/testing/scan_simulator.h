@@ -61,15 +61,23 @@ struct ScanGeometry {
   Pose2 laser_in_base;
 };
 
-// The scan a perfect laser at `base_in_map` would return.
-inline LaserScan SimulateScan(const OccupancyMap& map, const Pose2& base_in_map,
-                              const ScanGeometry& geometry) {
+// A scan with the layout of `geometry` (anything with angle_min,
+// angle_increment, range_min, range_max and laser_in_base), no ranges yet.
+template <class Geometry>
+LaserScan EmptyScanOf(const Geometry& geometry) {
   LaserScan scan;
   scan.angle_min = geometry.angle_min;
   scan.angle_increment = geometry.angle_increment;
   scan.range_min = geometry.range_min;
   scan.range_max = geometry.range_max;
   scan.laser_in_base = geometry.laser_in_base;
+  return scan;
+}
+
+// The scan a perfect laser at `base_in_map` would return.
+inline LaserScan SimulateScan(const OccupancyMap& map, const Pose2& base_in_map,
+                              const ScanGeometry& geometry) {
+  LaserScan scan = EmptyScanOf(geometry);
   const Pose2 laser_in_map = base_in_map * geometry.laser_in_base;
   for (int k = 0; k < geometry.beam_count; ++k) {
     const double angle = laser_in_map.yaw + geometry.angle_min + k * geometry.angle_increment;

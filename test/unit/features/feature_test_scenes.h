@@ -13,6 +13,7 @@
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/features/line_segment.h"
 #include "tag_amcl/filter/laser_scan.h"
+#include "testing/scan_simulator.h"
 
 namespace tag_amcl {
 namespace testing {
@@ -48,12 +49,7 @@ inline double RayHit(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const W
 // The scan of `walls` with base_link at `base_in_world`; rng == nullptr: exact.
 inline LaserScan ScanWalls(const std::vector<Wall>& walls, const Pose2& base_in_world, const S300& s,
                            Rng* rng) {
-  LaserScan scan;
-  scan.angle_min = s.angle_min;
-  scan.angle_increment = s.angle_increment;
-  scan.range_min = s.range_min;
-  scan.range_max = s.range_max;
-  scan.laser_in_base = s.laser_in_base;
+  LaserScan scan = EmptyScanOf(s);
   const Pose2 laser = base_in_world * s.laser_in_base;
   const Eigen::Vector2d o(laser.x, laser.y);
   for (int k = 0; k < s.beams; ++k) {
