@@ -1,6 +1,7 @@
 #pragma once
-// Table-driven checks of a parameter validation: each case changes default
-// parameters and names a part of the message the validation must return.
+// Checks of a parameter validation's messages: exactly these, or, table
+// driven, each case changing default parameters and naming a part of the
+// message the validation must return.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,12 @@ inline bool HasErrorNaming(const std::vector<std::string>& errors, const std::st
   for (const auto& e : errors)
     if (e.find(text) != std::string::npos) return true;
   return false;
+}
+
+// `errors` are exactly `expected`, in this order.
+inline void ExpectErrorsAre(const std::vector<std::string>& errors, const std::vector<std::string>& expected) {
+  ASSERT_EQ(errors.size(), expected.size());
+  for (size_t k = 0; k < expected.size(); ++k) EXPECT_EQ(errors[k], expected[k]);
 }
 
 template <class Params>

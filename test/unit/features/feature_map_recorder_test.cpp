@@ -20,6 +20,7 @@
 #include "tag_amcl/sim/scenario_loader.h"
 #include "tag_amcl/sim/world.h"
 #include "testing/simulated_laser.h"
+#include "testing/validation_cases.h"
 
 namespace tag_amcl {
 namespace {
@@ -200,10 +201,9 @@ TEST(FeatureMapRecorderTest, BadParametersAreNamed) {
   p.landmark_merge_distance = -0.1;
   p.landmark_min_observations = 0;
   const std::vector<std::string> errors = ValidateFeatureMapRecorderParams(p);
-  ASSERT_EQ(errors.size(), 3u);
-  EXPECT_EQ(errors[0], "recorder.point_cell (0) must be in (0, 0.5] m");
-  EXPECT_EQ(errors[1], "recorder.landmark_merge_distance (-0.1) must be > 0");
-  EXPECT_EQ(errors[2], "recorder.landmark_min_observations (0) must be >= 1");
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectErrorsAre(errors, {"recorder.point_cell (0) must be in (0, 0.5] m",
+                                                              "recorder.landmark_merge_distance (-0.1) must be > 0",
+                                                              "recorder.landmark_min_observations (0) must be >= 1"}));
   try {
     FeatureMapRecorder recorder(p);
     FAIL() << "bad parameters accepted";

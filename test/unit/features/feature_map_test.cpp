@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "tag_amcl/features/feature_map_builder.h"
+#include "testing/validation_cases.h"
 #include "testing/worlds.h"
 #include "unit/sim/sim_test_worlds.h"
 
@@ -87,9 +88,8 @@ TEST(FeatureMapTest, BadGridIsNamed) {
   grid.width = 3;
   grid.height = 0;
   const std::vector<std::string> errors = ValidateFeatureGrid(grid);
-  ASSERT_EQ(errors.size(), 2u);
-  EXPECT_EQ(errors[0], "grid.cell_size (0) must be > 0");
-  EXPECT_EQ(errors[1], "grid.height (0) must be >= 1");
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectErrorsAre(errors, {"grid.cell_size (0) must be > 0",
+                                                              "grid.height (0) must be >= 1"}));
   EXPECT_THROW(FeatureMap(grid, {}, {}), std::invalid_argument);
 }
 
@@ -171,9 +171,8 @@ TEST(FeatureMapBuilderTest, EmptyMapAndBadParametersAreRefused) {
   p.cell_size = -1.0;
   p.lines.min_points = 0;
   const std::vector<std::string> errors = ValidateFeatureMapBuildParams(p);
-  ASSERT_EQ(errors.size(), 2u);
-  EXPECT_EQ(errors[0], "feature_map.cell_size (-1) must be > 0");
-  EXPECT_EQ(errors[1], "feature_map.lines.min_points (0) must be >= 2");
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectErrorsAre(errors, {"feature_map.cell_size (-1) must be > 0",
+                                                              "feature_map.lines.min_points (0) must be >= 2"}));
 }
 
 }  // namespace

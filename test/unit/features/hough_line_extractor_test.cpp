@@ -13,6 +13,7 @@
 
 #include "feature_test_scenes.h"
 #include "tag_amcl/common/random.h"
+#include "testing/validation_cases.h"
 
 namespace tag_amcl {
 namespace {
@@ -208,9 +209,8 @@ TEST(HoughLineExtractorTest, BadParametersAreNamed) {
   p.rho_resolution = 0.0;
   p.min_points = 1;
   const std::vector<std::string> errors = ValidateHoughLineExtractorParams(p);
-  ASSERT_EQ(errors.size(), 2u);
-  EXPECT_EQ(errors[0], "lines.rho_resolution (0) must be > 0");
-  EXPECT_EQ(errors[1], "lines.min_points (1) must be >= 2");
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectErrorsAre(errors, {"lines.rho_resolution (0) must be > 0",
+                                                              "lines.min_points (1) must be >= 2"}));
   EXPECT_THROW(HoughLineExtractor{p}, std::invalid_argument);
 }
 

@@ -14,6 +14,7 @@
 #include "tag_amcl/features/feature_map_builder.h"
 #include "tag_amcl/features/hough_line_extractor.h"
 #include "testing/scan_simulator.h"
+#include "testing/validation_cases.h"
 #include "testing/worlds.h"
 
 namespace tag_amcl {
@@ -330,9 +331,8 @@ TEST(LandmarkWeightingTest, BadParametersAreNamed) {
   p.sigma_c = 0.0;
   p.max_points = -1;
   const std::vector<std::string> errors = ValidateLandmarkWeightingParams(p);
-  ASSERT_EQ(errors.size(), 2u);
-  EXPECT_EQ(errors[0], "weighting.sigma_c (0) must be > 0");
-  EXPECT_EQ(errors[1], "weighting.max_points (-1) must be >= 0");
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectErrorsAre(errors, {"weighting.sigma_c (0) must be > 0",
+                                                              "weighting.max_points (-1) must be >= 0"}));
 }
 
 }  // namespace

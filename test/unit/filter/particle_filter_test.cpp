@@ -12,6 +12,7 @@
 #include "testing/particle_stats.h"
 #include "testing/pose_matchers.h"
 #include "testing/scan_simulator.h"
+#include "testing/validation_cases.h"
 
 namespace tag_amcl {
 namespace {
@@ -53,8 +54,7 @@ TEST_F(ParticleFilterTest, ValidationNamesTheParameter) {
   p.min_particles = 800;
   p.max_particles = 500;
   auto errors = ValidateParticleFilterParams(p);
-  ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0], "min_particles (800) must be <= max_particles (500)");
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectErrorsAre(errors, {"min_particles (800) must be <= max_particles (500)"}));
 
   p = ParticleFilterParams();
   p.kld_err = 0.0;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "testing/validation_cases.h"
+
 namespace tag_amcl {
 namespace {
 
@@ -44,10 +46,9 @@ TEST(TagSolverParamsTest, MessagesNameFieldValueAndRule) {
   p.max_range = NAN;
   p.ransac_max_iterations = 0;
   const auto errors = ValidateTagSolverParams(p);
-  ASSERT_EQ(errors.size(), 3u);
-  EXPECT_EQ(errors[0], "tags.position_sigma_base (0) must be > 0");
-  EXPECT_EQ(errors[1], "tags.max_range (nan) must be > 0");
-  EXPECT_EQ(errors[2], "tags.ransac_max_iterations (0) must be >= 1");
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectErrorsAre(errors, {"tags.position_sigma_base (0) must be > 0",
+                                                              "tags.max_range (nan) must be > 0",
+                                                              "tags.ransac_max_iterations (0) must be >= 1"}));
 
   TagSolverParams q;
   q.position_sigma_per_m2 = -0.001;
