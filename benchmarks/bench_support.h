@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -44,18 +46,25 @@ inline Stats Summarize(std::vector<double> samples_ms) {
   return s;
 }
 
-// Median/p95 of `reps` calls of fn() after `warmup` untimed calls.
+// Median/p95 of `reps` calls fn(0 .. reps - 1) (the repetition's index)
+// after `warmup` untimed calls fn(0 .. warmup - 1).
 template <typename Fn>
-Stats TimeIt(int reps, int warmup, Fn&& fn) {
-  for (int r = 0; r < warmup; ++r) fn();
+Stats TimeIndexed(int reps, int warmup, Fn&& fn) {
+  for (int r = 0; r < warmup; ++r) fn(r);
   std::vector<double> samples;
   samples.reserve(reps);
   for (int r = 0; r < reps; ++r) {
     const auto t0 = Clock::now();
-    fn();
+    fn(r);
     samples.push_back(MsSince(t0, Clock::now()));
   }
   return Summarize(samples);
+}
+
+// Median/p95 of `reps` calls of fn() after `warmup` untimed calls.
+template <typename Fn>
+Stats TimeIt(int reps, int warmup, Fn&& fn) {
+  return TimeIndexed(reps, warmup, [&](int) { fn(); });
 }
 
 inline std::string Trim(const std::string& s) {
@@ -85,6 +94,17 @@ inline std::string LoadAverage() {
   std::string a, b, c;
   in >> a >> b >> c;
   return a + " " + b + " " + c;
+}
+
+// A benchmark's main: run(argc, argv), or "<program>: <what>" on stderr and
+// 1 when it throws.
+inline int RunReportingErrors(const char* program, int (*run)(int, char**), int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 1;
+  }
 }
 
 }  // namespace bench

@@ -111,14 +111,7 @@ void Report(const std::string& section, const std::string& what, const std::stri
 }
 
 Stats Time(int reps, const std::function<void(int)>& work, int warmup = 1) {
-  for (int k = 0; k < warmup; ++k) work(k);
-  std::vector<double> ms;
-  for (int k = 0; k < reps; ++k) {
-    const auto t0 = Clock::now();
-    work(k);
-    ms.push_back(MsSince(t0, Clock::now()));
-  }
-  return bench::Summarize(ms);
+  return bench::TimeIndexed(reps, warmup, work);
 }
 
 // ---------------------------------------------------------------------------
@@ -144,20 +137,8 @@ LaserScan SimulateS300(const OccupancyMap& map, const Pose2& base_in_map, Rng* r
 
 // A pose in free space, as central as possible, 0.6 m from obstacles.
 Pose2 CentralFreePose(const OccupancyMap& map, const LikelihoodField& field) {
-  double cx = 0.0, cy = 0.0;
-  size_t n = 0;
-  for (int j = 0; j < map.height(); ++j) {
-    for (int i = 0; i < map.width(); ++i) {
-      if (!map.isFree(i, j)) continue;
-      double wx, wy;
-      map.cellCenter(i, j, &wx, &wy);
-      cx += wx;
-      cy += wy;
-      ++n;
-    }
-  }
-  cx /= std::max<size_t>(n, 1);
-  cy /= std::max<size_t>(n, 1);
+  double cx, cy;
+  bench::FreeCellCentroid(map, &cx, &cy);
   Pose2 best(cx, cy, 0.3);
   double best_d = INFINITY;
   for (int j = 0; j < map.height(); ++j) {
@@ -380,33 +361,19 @@ struct Drive {
 
 Drive MakeCorridorDrive(const std::string& root, int updates, bool frames) {
   Drive d;
-  const Scenario scenario = LoadScenario(root + "/scenarios/corridor.yaml");
-  const World world(scenario.world, LoadMapFromYaml(scenario.world.map_yaml));
-  const LaserSimulator laser(scenario.laser, world);
-  const OmniCameraModel omni_model(scenario.omnicam.calibration);
-  OmniCameraRenderer renderer(scenario.omnicam.render, scenario.omnicam.calibration,
-                              scenario.omnicam.omnicam_in_base.toIsometry(), world);
-  const Pose2 omnicam_in_base(scenario.omnicam.omnicam_in_base.x, scenario.omnicam.omnicam_in_base.y,
-                              scenario.omnicam.omnicam_in_base.yaw);
-  LandmarkExtractor extractor(LandmarkExtractorParams{}, &omni_model, omnicam_in_base);
-  for (const VerticalEdge& e : world.verticalEdges()) d.true_edges.emplace_back(e.x, e.y);
-  d.feature_map = BuildFeatureMap(world.map(), FeatureMapBuildParams{}, d.true_edges);
+  bench::CorridorRig rig(root);
+  LandmarkExtractor extractor(LandmarkExtractorParams{}, &rig.omni_model, rig.omnicam_in_base);
+  for (const VerticalEdge& e : rig.world.verticalEdges()) d.true_edges.emplace_back(e.x, e.y);
+  d.feature_map = BuildFeatureMap(rig.world.map(), FeatureMapBuildParams{}, d.true_edges);
   Rng rng(1);
   cv::Mat image;
   for (int k = 0; k < updates; ++k) {
     const double x = 10.0 + 0.1 * k;
     d.poses.emplace_back(x, 1.0 + 0.15 * std::sin(0.3 * k), 0.05 * std::cos(0.17 * k));
-    LaserScan s;
-    laser.scan(d.poses.back(), &rng, &s.ranges);
-    s.angle_min = scenario.laser.angle_min;
-    s.angle_increment = scenario.laser.angle_increment;
-    s.range_min = scenario.laser.range_min;
-    s.range_max = scenario.laser.range_max;
-    s.laser_in_base = laser.laserInBase();
-    d.scans.push_back(s);
+    d.scans.push_back(rig.scanAt(d.poses.back(), &rng));
     LandmarkObservation obs;
     if (frames) {
-      renderer.render(d.poses.back(), &rng, &image);
+      rig.renderer.render(d.poses.back(), &rng, &image);
       extractor.extract(d.scans.back(), &image, &obs);
     } else {
       extractor.extract(d.scans.back(), nullptr, &obs);
@@ -901,11 +868,4 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace tag_amcl
 
-int main(int argc, char** argv) {
-  try {
-    return tag_amcl::Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pcl_comparison_bench: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return tag_amcl::bench::RunReportingErrors("pcl_comparison_bench", tag_amcl::Main, argc, argv); }

@@ -12,19 +12,15 @@ Never GLOBAL: the uniform fallback is off by default.
 """
 
 import math
-import os
 import shutil
-import tempfile
 import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus
 
-from rostest_support import (SCENARIO_START_TIME, RosoutLog, TopicLog, assert_final_pose, play_bag,
-                             subscriber_count, wait_until, write_sim_bag)
+from rostest_support import (SCENARIO_START_TIME, RosoutLog, assert_final_pose, localization_logs, play_bag,
+                             temp_dir_with_sim_bag, wait_for_amcl_and_tag_localizer, wait_for_pose_until)
 
 KIDNAP_TIME = SCENARIO_START_TIME + 21.0
 BAG_SECONDS = 50.0
@@ -40,22 +36,12 @@ class KidnapBlindTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("kidnap_blind_test")
-        cls.tmp = tempfile.mkdtemp(prefix="kidnap_blind_")
-        cls.bag = os.path.join(cls.tmp, "factory_kidnap_blind.bag")
-        write_sim_bag("factory_kidnap_blind", cls.bag, 5.0, duration=BAG_SECONDS)
-        cls.status = TopicLog("/tag_amcl/status", LocalizationStatus)
-        cls.poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
-        cls.truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        cls.tmp, cls.bag = temp_dir_with_sim_bag("kidnap_blind_", "factory_kidnap_blind", 5.0, duration=BAG_SECONDS)
+        cls.status, cls.poses, cls.truth = localization_logs()
         cls.rosout = RosoutLog()
-        if not cls.status.wait_for(timeout=30.0):
-            raise RuntimeError("tag_amcl_node published no status")
-        if not wait_until(lambda: subscriber_count("/camera/image_raw") >= 1 and
-                          subscriber_count("/tag_seed") >= 1, 30.0):
-            raise RuntimeError("the nodes did not subscribe")
+        wait_for_amcl_and_tag_localizer(cls.status)
         play_bag(cls.bag, rate=2.0, timeout=240)
-        end = SCENARIO_START_TIME + BAG_SECONDS - 1.0
-        wait_until(lambda: cls.poses.last() is not None and
-                   cls.poses.last().header.stamp.to_sec() >= end, 10.0)
+        wait_for_pose_until(cls.poses, SCENARIO_START_TIME + BAG_SECONDS - 1.0)
 
     @classmethod
     def tearDownClass(cls):

@@ -35,12 +35,10 @@ import rospy
 import rostest
 import tf2_ros
 import yaml
-from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import Odometry
 from tag_amcl.msg import LocalizationStatus
 
-from rostest_support import (SCENARIO_START_TIME, NodeProcess, TopicLog, node_executable,
-                             package_source_dir, pose_error, subscriber_count, truth_at,
+from rostest_support import (SCENARIO_START_TIME, NodeProcess, assert_final_pose, localization_logs,
+                             node_executable, package_source_dir, subscriber_count, wait_for_pose_until,
                              wait_until, write_sim_bag)
 
 BAG_SECONDS = 12.0
@@ -141,30 +139,21 @@ class LaunchFilesTest(unittest.TestCase):
     def test_30_bag_playback_launch(self):
         bag = os.path.join(self.tmp, "factory.bag")
         write_sim_bag("factory", bag, camera_rate=5.0, duration=BAG_SECONDS)
-        status = TopicLog("/tag_amcl/status", LocalizationStatus)
-        poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
-        truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        status, poses, truth = localization_logs()
         log_path = os.path.join(self.tmp, "bag_playback.log")
         launch, log = roslaunch("bag_playback.launch", [
             "bag:=factory.bag", "map_file:=" + os.path.join(self.root, "maps", "factory.yaml"),
             "tag_map:=" + os.path.join(self.root, "config", "tags", "factory.yaml")],
             log_path, cwd=self.tmp)
         try:
-            end = SCENARIO_START_TIME + BAG_SECONDS - 1.0
-            done = wait_until(lambda: poses.last() is not None and poses.last().header.stamp.to_sec() >= end,
-                              180.0, period=0.1)
+            done = wait_for_pose_until(poses, SCENARIO_START_TIME + BAG_SECONDS - 1.0, 180.0, period=0.1)
             log.flush()
             with open(os.path.join(self.tmp, "bag_playback.log")) as f:
                 output = f.read()
             self.assertTrue(done, "no amcl_pose near the bag's end; roslaunch said:\n" + output[-3000:])
             self.assertTrue(any(s.state == LocalizationStatus.TRACKING for s in status.since(0)))
-            pose = poses.last()
-            reference = truth_at(truth, pose.header.stamp)
-            self.assertIsNotNone(reference, "no ground truth at the last pose's stamp")
-            xy, yaw = pose_error(pose, reference)
-            rospy.loginfo("bag_playback.launch: last pose %.4f m / %.3f deg from the truth", xy, math.degrees(yaw))
-            self.assertLessEqual(xy, MAX_XY_ERROR)
-            self.assertLessEqual(yaw, MAX_YAW_ERROR)
+            assert_final_pose(self, poses, truth, MAX_XY_ERROR, MAX_YAW_ERROR,
+                              log_format="bag_playback.launch: last pose %.4f m / %.3f deg from the truth")
             self.assertIsNone(launch.poll(), "the launch must stay up after the bag (rviz)")
             self.assertTrue(wait_until(lambda: "played through" in read_log(log_path), 60.0, period=0.1))
             self.assertIsNone(launch.poll(), "the launch must stay up after the bag (rviz)")
@@ -221,9 +210,7 @@ class LaunchFilesTest(unittest.TestCase):
         sim = NodeProcess("tag_amcl_sim", {"scenario": os.path.join(self.root, "scenarios", "factory.yaml"),
                                            "omnicam": False},
                           executable=node_executable("tag_amcl_sim_node"), log_dir=self.tmp)
-        status = TopicLog("/tag_amcl/status", LocalizationStatus)
-        poses = TopicLog("/amcl_pose", PoseWithCovarianceStamped)
-        truth = TopicLog("/ground_truth", Odometry, queue_size=5000)
+        status, poses, truth = localization_logs()
         log_path = os.path.join(self.tmp, "robotino_sim.log")
         launch, log = roslaunch("robotino.launch", [
             "map_file:=" + os.path.join(self.root, "maps", "factory.yaml"),
@@ -234,13 +221,8 @@ class LaunchFilesTest(unittest.TestCase):
             self.assertIsNotNone(tracking, "not TRACKING; roslaunch said:\n" + read_log(log_path)[-3000:])
             start = poses.count()
             self.assertIsNotNone(poses.wait_for(timeout=30.0, start=start + 5))
-            pose = poses.last()
-            reference = truth_at(truth, pose.header.stamp)
-            self.assertIsNotNone(reference, "no ground truth at the last pose's stamp")
-            xy, yaw = pose_error(pose, reference)
-            rospy.loginfo("robotino.launch on the simulator: %.4f m / %.3f deg from the truth", xy, math.degrees(yaw))
-            self.assertLessEqual(xy, 0.1)
-            self.assertLessEqual(yaw, math.radians(2.0))
+            assert_final_pose(self, poses, truth, 0.1, math.radians(2.0),
+                              log_format="robotino.launch on the simulator: %.4f m / %.3f deg from the truth")
             self.assertIsNone(launch.poll(), "robotino.launch exited")
             self.assertTrue(sim.alive(), "the simulator died: " + sim.stderr()[-2000:])
         finally:

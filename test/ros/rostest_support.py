@@ -111,6 +111,33 @@ def wait_until(condition, timeout, period=0.005):
         time.sleep(period)
 
 
+def localization_logs(truth_queue_size=5000):
+    """TopicLogs of tag_amcl_node's /tag_amcl/status and /amcl_pose and of the
+    simulator's /ground_truth: (status, poses, truth)."""
+    from nav_msgs.msg import Odometry
+    from tag_amcl.msg import LocalizationStatus
+    return (TopicLog("/tag_amcl/status", LocalizationStatus), TopicLog("/amcl_pose", PoseWithCovarianceStamped),
+            TopicLog("/ground_truth", Odometry, queue_size=truth_queue_size))
+
+
+def wait_for_pose_until(pose_log, end, timeout=10.0, period=0.005):
+    """Waits until the last message of pose_log is stamped `end` (s) or later; whether it came."""
+    return wait_until(lambda: pose_log.last() is not None and pose_log.last().header.stamp.to_sec() >= end,
+                      timeout, period=period)
+
+
+def wait_for_amcl_and_tag_localizer(status_log, start=0, failure_prefix="", failure_details=""):
+    """Waits (30 s each) for a status of tag_amcl_node from index `start` of
+    status_log on, then for subscribers to /camera/image_raw and /tag_seed
+    (the tag localizer and tag_amcl_node); raises RuntimeError (its message
+    `failure_prefix` + what did not come [+ `failure_details`]) otherwise."""
+    if not status_log.wait_for(timeout=30.0, start=start):
+        raise RuntimeError(failure_prefix + "tag_amcl_node published no status" + failure_details)
+    if not wait_until(lambda: subscriber_count("/camera/image_raw") >= 1 and
+                      subscriber_count("/tag_seed") >= 1, 30.0):
+        raise RuntimeError(failure_prefix + "the nodes did not subscribe")
+
+
 def yaw_of(q):
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
@@ -686,6 +713,15 @@ def write_sim_bag(scenario, path, camera_rate, duration=None, timeout=300):
     subprocess.run(command, check=True, stdout=subprocess.DEVNULL, timeout=timeout)
 
 
+def temp_dir_with_sim_bag(prefix, scenario, camera_rate, duration=None):
+    """A new temporary directory (`prefix`) holding write_sim_bag's bag of
+    scenarios/<scenario>.yaml as <scenario>.bag: (directory, bag path)."""
+    directory = tempfile.mkdtemp(prefix=prefix)
+    bag = os.path.join(directory, scenario + ".bag")
+    write_sim_bag(scenario, bag, camera_rate, duration=duration)
+    return directory, bag
+
+
 def subscriber_count(topic, caller="/rostest_support"):
     import rosgraph
     _, subscribers, _ = rosgraph.Master(caller).getSystemState()
@@ -743,15 +779,15 @@ def pose_error(pose_msg, truth):
             abs(angle_diff(yaw_of(p.orientation), truth[2])))
 
 
-def assert_final_pose(test, pose_log, truth_log, max_xy, max_yaw):
+def assert_final_pose(test, pose_log, truth_log, max_xy, max_yaw, log_format="final pose error %.4f m, %.3f deg"):
     """The last pose of pose_log is within max_xy (m) and max_yaw (rad) of the
-    ground truth at its stamp; logs the error."""
+    ground truth at its stamp; logs the error (m, deg) with log_format."""
     import rospy
     pose = pose_log.last()
     test.assertIsNotNone(pose)
     truth = truth_at(truth_log, pose.header.stamp)
     test.assertIsNotNone(truth, "no ground truth at the last pose's stamp")
     xy, yaw = pose_error(pose, truth)
-    rospy.loginfo("final pose error %.4f m, %.3f deg", xy, math.degrees(yaw))
+    rospy.loginfo(log_format, xy, math.degrees(yaw))
     test.assertLessEqual(xy, max_xy)
     test.assertLessEqual(yaw, max_yaw)

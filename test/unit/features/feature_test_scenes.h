@@ -13,6 +13,7 @@
 #include "tag_amcl/common/random.h"
 #include "tag_amcl/features/line_segment.h"
 #include "tag_amcl/filter/laser_scan.h"
+#include "testing/scan_simulator.h"
 
 namespace tag_amcl {
 namespace testing {
@@ -48,12 +49,7 @@ inline double RayHit(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const W
 // The scan of `walls` with base_link at `base_in_world`; rng == nullptr: exact.
 inline LaserScan ScanWalls(const std::vector<Wall>& walls, const Pose2& base_in_world, const S300& s,
                            Rng* rng) {
-  LaserScan scan;
-  scan.angle_min = s.angle_min;
-  scan.angle_increment = s.angle_increment;
-  scan.range_min = s.range_min;
-  scan.range_max = s.range_max;
-  scan.laser_in_base = s.laser_in_base;
+  LaserScan scan = EmptyScanOf(s);
   const Pose2 laser = base_in_world * s.laser_in_base;
   const Eigen::Vector2d o(laser.x, laser.y);
   for (int k = 0; k < s.beams; ++k) {
@@ -89,6 +85,18 @@ inline LineSegment TrueLine(const Wall& w, const Pose2& frame_in_world) {
 }
 
 inline double Deg(double rad) { return rad * 180.0 / M_PI; }
+
+// A 9 m x 6 m room turned by 17 degrees, with a 2.5 m wall stub at 60 degrees to it.
+inline std::vector<Wall> TiltedRoom() {
+  const Pose2 room(1.0, -2.0, 17.0 * M_PI / 180.0);
+  auto at = [&](double x, double y) {
+    Eigen::Vector2d p;
+    room.transformPoint(x, y, &p.x(), &p.y());
+    return p;
+  };
+  return {{at(0, 0), at(9, 0)}, {at(9, 0), at(9, 6)}, {at(9, 6), at(0, 6)}, {at(0, 6), at(0, 0)},
+          {at(6.5, 6), at(6.5 + 2.5 * std::cos(-M_PI / 3), 6 + 2.5 * std::sin(-M_PI / 3))}};
+}
 
 }  // namespace testing
 }  // namespace tag_amcl

@@ -23,6 +23,7 @@
 #include "tag_amcl/filter/localizer.h"
 #include "testing/pose_matchers.h"
 #include "testing/scan_simulator.h"
+#include "testing/validation_cases.h"
 #include "testing/worlds.h"
 
 namespace tag_amcl {
@@ -94,11 +95,7 @@ TEST(ValidateKidnapMonitorParams, DefaultsAreValid) {
 }
 
 TEST(ValidateKidnapMonitorParams, MessagesNameTheParameterAndTheValue) {
-  struct Case {
-    const char* text;
-    void (*mutate)(KidnapMonitorParams*);
-  };
-  const Case cases[] = {
+  const std::vector<testing::ValidationCase<KidnapMonitorParams>> cases = {
       {"kidnap_persistence (0) must be >= 1", [](KidnapMonitorParams* p) { p->persistence = 0; }},
       {"kidnapped_sigma_xy (0) must be > 0 m", [](KidnapMonitorParams* p) { p->kidnapped_sigma_xy = 0; }},
       {"kidnapped_sigma_xy (nan)", [](KidnapMonitorParams* p) { p->kidnapped_sigma_xy = NAN; }},
@@ -117,13 +114,7 @@ TEST(ValidateKidnapMonitorParams, MessagesNameTheParameterAndTheValue) {
       {"kidnap_fallback_timeout must be finite", [](KidnapMonitorParams* p) { p->kidnap_fallback_timeout = INFINITY; }},
       {"kidnap_fallback_timeout must be finite", [](KidnapMonitorParams* p) { p->kidnap_fallback_timeout = NAN; }},
   };
-  for (const Case& c : cases) {
-    KidnapMonitorParams p;
-    c.mutate(&p);
-    const auto errors = ValidateKidnapMonitorParams(p);
-    EXPECT_TRUE(HasError(errors, c.text)) << c.text << (errors.empty() ? ": no error" : ": " + errors[0]);
-    EXPECT_EQ(errors.size(), 1u) << c.text;
-  }
+  testing::ExpectEveryCaseReported(cases, [](const KidnapMonitorParams& p) { return ValidateKidnapMonitorParams(p); }, true);
 }
 
 TEST(ValidateKidnapMonitorParams, LocalizerRefusesThem) {
@@ -410,6 +401,16 @@ class LocalizerKidnapTest : public ::testing::Test {
     ASSERT_EQ(localizer->state(), LocalizationState::kTracking);
     ASSERT_TRUE(PoseNear(localizer->estimate(), pose, 0.05, 0.03));
   }
+  // Carried from here_ to far_ while odometry says it stayed: forced updates
+  // (at most 10) until KIDNAPPED.
+  void carryAwayUntilKidnapped(Localizer* localizer, double* stamp) const {
+    for (int k = 0; k < 10 && localizer->state() != LocalizationState::kKidnapped; ++k) {
+      localizer->requestNoMotionUpdate();
+      localizer->processScan(here_, scanAt(far_, *stamp));
+      *stamp += 0.25;
+    }
+    ASSERT_EQ(localizer->state(), LocalizationState::kKidnapped);
+  }
 
   std::shared_ptr<const OccupancyMap> map_;
   LocalizerParams params_;
@@ -523,12 +524,7 @@ TEST_F(LocalizerKidnapTest, FallbackSaysWhyInTheTransitionReason) {
   Localizer localizer(params_, map_);
   double stamp = 0.0;
   startTracking(&localizer, here_, &stamp);
-  for (int k = 0; k < 10 && localizer.state() != LocalizationState::kKidnapped; ++k) {
-    localizer.requestNoMotionUpdate();
-    localizer.processScan(here_, scanAt(far_, stamp));
-    stamp += 0.25;
-  }
-  ASSERT_EQ(localizer.state(), LocalizationState::kKidnapped);
+  ASSERT_NO_FATAL_FAILURE(carryAwayUntilKidnapped(&localizer, &stamp));
   stamp += 2.5;
   ASSERT_TRUE(localizer.processScan(here_, scanAt(far_, stamp)).fell_back_to_global);
   EXPECT_TRUE(Contains(localizer.transitionReason(), "no tag seed within kidnap_fallback_timeout"))
@@ -541,12 +537,7 @@ TEST_F(LocalizerKidnapTest, ASeedBeforeTheTimeoutReseedsInsteadOfFallingBack) {
   Localizer localizer(params_, map_);
   double stamp = 0.0;
   startTracking(&localizer, here_, &stamp);
-  for (int k = 0; k < 10 && localizer.state() != LocalizationState::kKidnapped; ++k) {
-    localizer.requestNoMotionUpdate();
-    localizer.processScan(here_, scanAt(far_, stamp));
-    stamp += 0.25;
-  }
-  ASSERT_EQ(localizer.state(), LocalizationState::kKidnapped);
+  ASSERT_NO_FATAL_FAILURE(carryAwayUntilKidnapped(&localizer, &stamp));
   stamp += 1.0;
   TagSeed seed;
   seed.base_in_map = far_;
@@ -575,12 +566,7 @@ TEST_F(LocalizerKidnapTest, NoFallbackByDefault) {
   Localizer localizer(params_, map_);
   double stamp = 0.0;
   startTracking(&localizer, here_, &stamp);
-  for (int k = 0; k < 10 && localizer.state() != LocalizationState::kKidnapped; ++k) {
-    localizer.requestNoMotionUpdate();
-    localizer.processScan(here_, scanAt(far_, stamp));
-    stamp += 0.25;
-  }
-  ASSERT_EQ(localizer.state(), LocalizationState::kKidnapped);
+  ASSERT_NO_FATAL_FAILURE(carryAwayUntilKidnapped(&localizer, &stamp));
   // 60 s of scans, every 0.5 s (no filter update: nothing moves).
   for (int k = 0; k < 120; ++k) {
     stamp += 0.5;
