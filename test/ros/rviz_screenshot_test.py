@@ -333,14 +333,16 @@ class RvizScreenshotTest(unittest.TestCase):
                                             start=start, timeout=SERVICE_TIMEOUT)
         after = os.path.join(cls.results_dir, "rviz_screenshot_after_reseed.png")
 
-        def reply_shown():
+        # The reply, and the system drawn again: right after the re-seed the
+        # scan-fit cloud can be one update away from fitting the walls.
+        def reply_and_system_shown():
             subprocess.run(["import", "-display", cls.display, "-window", "root", after],
                            check=True, stderr=subprocess.DEVNULL)
             cls.picture_after_click = read_screenshot(after)
             cls.reply = reply_pixels(cls.picture_after_click)
-            return max(cls.reply) >= MIN_REPLY_PIXELS
+            return max(cls.reply) >= MIN_REPLY_PIXELS and not picture_problems(cls.picture_after_click)
 
-        wait_until(reply_shown, SERVICE_TIMEOUT, period=0.3)
+        wait_until(reply_and_system_shown, SERVICE_TIMEOUT, period=0.3)
         cls.rviz_alive_after_click = cls.rviz.poll() is None
 
     @classmethod
